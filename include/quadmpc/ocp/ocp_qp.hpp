@@ -1,0 +1,130 @@
+#pragma once
+// The MPC's optimal-control QP as solver-independent, stage-wise data (acados/HPIPM style).
+//
+//   minimise   sum_{k=0}^{N-1} [ 1/2 x_k'Q_k x_k + q_k'x_k + 1/2 u_k'R_k u_k + r_k'u_k ]
+//              + 1/2 x_N'Q_N x_N + q_N'x_N  +  sum_k  w_k' s_k
+//   subject to x_0 = x0                                            (initial state, fixed)
+//              x_{k+1} = A_k x_k + B_k u_k + b_k,      k = 0..N-1  (dynamics)
+//              x_lb_k <= x_k <= x_ub_k,                k = 1..N    (state bounds; none at k = 0)
+//              u_lb_k <= u_k <= u_ub_k,                k = 0..N-1  (input bounds)
+//              G_k x_k + D_k u_k - s_k <= g_k,         k = 0..N    (general rows, D_N unused)
+//              s_k >= 0, and s_k(i) = 0 where soft_k(i) == 0 (hard row)
+//              E_k u_k = e_k,                          k = 0..N-1  (input equalities)
+//              (x_N - c)'P (x_N - c) <= level          (terminal ellipsoid, if active)
+//
+// A row i of the general constraints is soft when soft_k(i) > 0: its slack s_k(i) >= 0 is
+// penalised by the exact L1 weight w = soft_k(i). Bounds of +-infinity mean "no bound".
+// All storage is fixed-capacity (no heap allocation when the sizes change between steps).
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "quadmpc/common/types.hpp"
+
+namespace quadmpc::ocp {
+
+inline constexpr int kMaxGeneral = 40;   ///< general rows per stage (obstacle halfplanes)
+inline constexpr int kMaxEquality = 4;   ///< input equalities per stage
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+using GeneralStateMatrix = Eigen::Matrix<double, Eigen::Dynamic, kStates, Eigen::RowMajor, kMaxGeneral, kStates>;
+using GeneralInputMatrix = Eigen::Matrix<double, Eigen::Dynamic, kInputs, Eigen::RowMajor, kMaxGeneral, kInputs>;
+using GeneralVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxGeneral, 1>;
+using EqualityMatrix = Eigen::Matrix<double, Eigen::Dynamic, kInputs, Eigen::RowMajor, kMaxEquality, kInputs>;
+using EqualityVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxEquality, 1>;
+
+/// One stage k of the QP. Stage N uses only the state parts (Q, q, x bounds, G, g, soft).
+struct Stage {
+  StateMatrix A = StateMatrix::Identity();
+  InputMatrix B = InputMatrix::Zero();
+  StateVector b = StateVector::Zero();
+
+  StateMatrix Q = StateMatrix::Zero();          ///< symmetric PSD
+  StateVector q = StateVector::Zero();
+  InputWeightMatrix R = InputWeightMatrix::Identity();  ///< symmetric PD
+  InputVector r = InputVector::Zero();
+
+  StateVector x_lb = StateVector::Constant(-kInf);
+  StateVector x_ub = StateVector::Constant(kInf);
+  InputVector u_lb = InputVector::Constant(-kInf);
+  InputVector u_ub = InputVector::Constant(kInf);
+
+  GeneralStateMatrix G;   ///< ng x nx
+  GeneralInputMatrix D;   ///< ng x nu
+  GeneralVector g;        ///< ng
+  GeneralVector soft;     ///< ng: 0 = hard row, > 0 = L1 penalty weight of its slack
+
+  EqualityMatrix E;       ///< ne x nu
+  EqualityVector e;       ///< ne
+
+  int num_general() const { return static_cast<int>(g.size()); }
+  int num_equality() const { return static_cast<int>(e.size()); }
+  /// Sets the number of general rows (zero-filled) without heap allocation.
+  void resize_general(int ng) {
+    G.setZero(ng, kStates); D.setZero(ng, kInputs); g.setZero(ng); soft.setZero(ng);
+  }
+  void resize_equality(int ne) { E.setZero(ne, kInputs); e.setZero(ne); }
+};
+
+/// (x_N - center)' P (x_N - center) <= level.
+struct TerminalSet {
+  bool active = false;
+  StateMatrix P = StateMatrix::Identity();  ///< symmetric PD
+  StateVector center = StateVector::Zero();
+  double level = 0.0;
+};
+
+/// The whole QP. stages has N + 1 entries (the last one is the terminal stage).
+struct OcpQp {
+  int horizon = 0;  ///< N
+  StateVector x0 = StateVector::Zero();
+  std::vector<Stage> stages;
+  TerminalSet terminal;
+
+  /// Sizes the problem for horizon N (allocates only when N exceeds the previous capacity).
+  void resize(int N) { horizon = N; if (static_cast<int>(stages.size()) < N + 1) stages.resize(N + 1); }
+};
+
+/// Primal-dual solution. Multiplier convention (Lagrangian, all inequality multipliers >= 0):
+///   L = f + sum_k pi_k'(A_k x_k + B_k u_k + b_k - x_{k+1}) + lam0'(x0 - x_0)
+///         + sum_k [ mu_x_ub'(x_k - x_ub) + mu_x_lb'(x_lb - x_k) + mu_u_ub'(u_k - u_ub)
+///                   + mu_u_lb'(u_lb - u_k) + mu_g'(G x + D u - s - g) - mu_s's + nu'(E u - e) ]
+///         + mu_terminal ((x_N - c)'P(x_N - c) - level)
+/// Multipliers of infinite bounds are zero. Hard general rows have s = 0 and mu_s free (unused).
+struct OcpSolution {
+  std::vector<StateVector> x;        ///< N + 1
+  std::vector<InputVector> u;        ///< N
+  std::vector<GeneralVector> s;      ///< N + 1 slacks of general rows
+  std::vector<StateVector> pi;       ///< N dynamics multipliers
+  StateVector lam0 = StateVector::Zero();
+  std::vector<StateVector> mu_x_lb, mu_x_ub;  ///< N + 1 (entry 0 unused, zero)
+  std::vector<InputVector> mu_u_lb, mu_u_ub;  ///< N
+  std::vector<GeneralVector> mu_g, mu_s;      ///< N + 1
+  std::vector<EqualityVector> nu;             ///< N
+  double mu_terminal = 0.0;
+
+  /// Sizes every vector for qp (general and equality rows included) and zeroes it.
+  void resize_like(const OcpQp& qp);
+};
+
+/// Objective value of (x, u, s) for qp.
+double objective(const OcpQp& qp, const OcpSolution& sol);
+
+/// Backend-independent KKT residuals (infinity norms), to verify any solver's answer.
+struct KktResiduals {
+  double stationarity = 0.0;     ///< |grad_z L|
+  double primal = 0.0;           ///< largest equality or inequality violation
+  double dual = 0.0;             ///< largest negative part of an inequality multiplier
+  double complementarity = 0.0;  ///< largest |multiplier * constraint slack|
+  double max() const;
+};
+
+KktResiduals kkt_residuals(const OcpQp& qp, const OcpSolution& sol);
+
+/// Checks the sizes and finiteness of qp; returns an empty string when it is well formed,
+/// otherwise what is wrong (used by the solvers before they touch the data).
+std::string validate(const OcpQp& qp);
+
+}  // namespace quadmpc::ocp

@@ -1,0 +1,52 @@
+#pragma once
+// The solver plug-in interface: every backend takes the same OcpQp and returns one result type.
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "quadmpc/ocp/ocp_qp.hpp"
+#include "quadmpc/scenario/scenario.hpp"
+
+namespace quadmpc::solvers {
+
+/// How the solve ended (an outcome the control loop handles, never an exception).
+enum class SolveStatus {
+  kSolved,          ///< converged to the tolerance
+  kIterationLimit,  ///< stopped at max_iterations (solution may be usable, not trusted)
+  kInfeasible,      ///< hard constraints cannot hold
+  kNumericalError,  ///< factorisation failed, NaN, or the backend reported trouble
+  kInvalidProblem,  ///< ill-formed data (ocp::validate failed)
+};
+std::string_view to_string(SolveStatus status);
+
+struct SolverSettings {
+  int max_iterations = 100;
+  double tolerance = 1e-8;  ///< on the KKT residuals
+  bool warm_start = true;   ///< use the warm start passed to solve() when there is one
+  bool verbose = false;
+};
+
+struct SolveResult {
+  SolveStatus status = SolveStatus::kNumericalError;
+  int iterations = 0;
+  double objective = 0.0;
+  double solve_time_ms = 0.0;    ///< wall time inside solve() [ms]
+  ocp::KktResiduals residuals;   ///< computed by ocp::kkt_residuals on the returned solution
+  std::string detail;            ///< backend-specific status text
+  bool ok() const { return status == SolveStatus::kSolved; }
+};
+
+class QpSolver {
+ public:
+  virtual ~QpSolver() = default;
+  virtual std::string_view name() const = 0;
+  /// Solves qp. warm_start (may be null) is a primal-dual guess of the same sizes; solution is
+  /// resized and filled (primal and dual) whatever the status.
+  virtual SolveResult solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start,
+                            ocp::OcpSolution& solution) = 0;
+};
+
+/// Registry: the backend for controller.solver.
+std::unique_ptr<QpSolver> make_solver(SolverKind kind, const SolverSettings& settings);
+
+}  // namespace quadmpc::solvers
