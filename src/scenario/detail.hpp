@@ -1,0 +1,78 @@
+#pragma once
+// Internals of the scenario loader shared by its .cpp files (not installed, not public).
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "quadmpc/common/error.hpp"
+#include "quadmpc/scenario/scenario.hpp"
+
+namespace quadmpc::scenario_detail {
+
+inline constexpr int kMaxNestingDepth = 64;               ///< maps + lists nested in a document
+inline constexpr std::size_t kMaxInputBytes = 1u << 20;   ///< 1 MiB: a scenario is a few kB
+/// Obstacles the OCP can hold: ocp::kMaxGeneral (ocp_qp.hpp) rows per stage, one halfplane per
+/// obstacle. Hard-coded so the scenario component does not depend on the OCP component.
+inline constexpr std::size_t kMaxObstacles = 40;
+inline constexpr std::size_t kEigenvalueCount = 13;       ///< kAugmented observer poles
+
+/// Where a document's text comes from, and how yaml-cpp's 0-based marks map to what we report.
+/// A file: line = mark.line + 1, column = mark.column + 1. A --set value: line = the override's
+/// 1-based index, column = column_offset + mark.column + 1 (the value is one line).
+struct Origin {
+  std::string source;
+  int fixed_line = 0;     ///< 0 for a file
+  int column_offset = 0;  ///< bytes before the text within its line (the "key.path=" part)
+};
+
+/// A position in some source, 1-based (0 = unknown).
+struct Location {
+  std::string source;
+  int line = 0;
+  int column = 0;
+};
+
+/// Where each key path ("controller.weights.input", "obstacles.2.center.0") was last set.
+using Locations = std::map<std::string, Location>;
+
+/// A YAML node as written: kinds, scalars as text, entries in document order (duplicates kept,
+/// so the loader can reject them), and positions.
+struct Node {
+  enum class Kind { kNull, kScalar, kSequence, kMap };
+  Kind kind = Kind::kNull;
+  bool quoted = false;  ///< scalar was written '...' or "..." (so it is a string, never a number)
+  std::string text;     ///< scalar value
+  int line = 0, column = 0;
+  std::vector<Node> items;                      ///< sequence items
+  std::vector<std::pair<Node, Node>> entries;   ///< map entries (key, value)
+};
+
+[[noreturn]] void fail(const Location& where, const std::string& key_path,
+                       const std::string& message);
+
+/// Rejects text yaml-cpp should never see: NUL bytes, invalid UTF-8, control characters.
+void check_text(const std::string& text, const Origin& origin);
+
+/// Parses exactly one YAML document. With `allow_empty`, no document gives a null node at the
+/// start of the text; without it, "empty scenario" is an error.
+Node parse_document(const std::string& text, const Origin& origin, bool allow_empty);
+
+/// "null", "a map", "a list of 2", "'abc'" (plain scalar), "the string \"abc\"" (quoted).
+std::string describe(const Node& node);
+
+/// Printable, single-line, at most ~40 characters.
+std::string sanitize(const std::string& text);
+
+/// Shortest text that reads back to the same double (std::to_chars), e.g. "0.1", "1e-05".
+std::string format_double(double value);
+
+/// Edit distance (optimal string alignment, case-insensitive), for "did you mean".
+int edit_distance(const std::string& a, const std::string& b);
+
+/// Semantic validation; errors are placed at the recorded location of the offending key (or its
+/// nearest recorded ancestor), else at `source`:0:0.
+void validate_located(const Scenario& scenario, const std::string& source,
+                      const Locations& locations);
+
+}  // namespace quadmpc::scenario_detail
