@@ -1,0 +1,90 @@
+#pragma once
+// Internal: the OcpQp as an Ipopt TNLP (sparse, exact first and second derivatives).
+//
+// Variables, stage by stage: [x_k (10), u_k (4, k < N), s_k (one per soft row of stage k)].
+// Constraints:
+//   x_0                                   in [x0, x0]      (lambda = -lam0)
+//   A_k x_k + B_k u_k - x_{k+1}           in [-b_k, -b_k]  (lambda = pi_k)
+//   G_k x_k + D_k u_k - s_k (soft only)   in [-inf, g_k]   (lambda = mu_g_k)
+//   E_k u_k                               in [e_k, e_k]    (lambda = nu_k)
+//   (x_N - c)'P(x_N - c)                  in [-inf, level] (lambda = mu_terminal)
+// State, input and slack bounds are variable bounds (z_L = mu_*_lb, mu_s; z_U = mu_*_ub).
+//
+// Ipopt's convention (3.11 documentation, and eval_h's "obj_factor * f + sum lambda_i g_i"):
+//   grad f + J' lambda - z_L + z_U = 0,  z_L, z_U >= 0,
+// with lambda_i >= 0 when the upper side of g_i is active and <= 0 for the lower side. So
+// every constraint written above as "value <= upper" or as an equality whose Lagrangian term
+// in OcpSolution reads +multiplier'(value - rhs) maps with a plus sign; x_0 = x0 enters
+// OcpSolution as lam0'(x0 - x_0), hence lam0 = -lambda.
+#include <array>
+#include <vector>
+
+#include <IpTNLP.hpp>
+
+#include "quadmpc/ocp/ocp_qp.hpp"
+
+namespace quadmpc::solvers::internal {
+
+class OcpTnlp : public Ipopt::TNLP {
+ public:
+  /// Points the TNLP at the problem of the next OptimizeTNLP call (all pointers must outlive
+  /// it; warm may be null) and lays out the variables and constraints. No allocation once the
+  /// buffers have grown to the largest problem seen.
+  void set_problem(const ocp::OcpQp& qp, const ocp::OcpSolution* warm,
+                   ocp::OcpSolution& out);
+  bool finalized() const { return finalized_; }
+  /// Whether set_problem kept the warm start (it is dropped when its horizon differs).
+  bool has_warm_start() const { return warm_ != nullptr; }
+
+  // Ipopt::TNLP
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
+                    Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override;
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
+                       Ipopt::Number* g_l, Ipopt::Number* g_u) override;
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
+                          Ipopt::Number* z_L, Ipopt::Number* z_U, Ipopt::Index m,
+                          bool init_lambda, Ipopt::Number* lambda) override;
+  bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x,
+              Ipopt::Number& obj_value) override;
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x,
+                   Ipopt::Number* grad_f) override;
+  bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m,
+              Ipopt::Number* g) override;
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m,
+                  Ipopt::Index nele_jac, Ipopt::Index* iRow, Ipopt::Index* jCol,
+                  Ipopt::Number* values) override;
+  bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor,
+              Ipopt::Index m, const Ipopt::Number* lambda, bool new_lambda,
+              Ipopt::Index nele_hess, Ipopt::Index* iRow, Ipopt::Index* jCol,
+              Ipopt::Number* values) override;
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x,
+                         const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
+                         const Ipopt::Number* g, const Ipopt::Number* lambda,
+                         Ipopt::Number obj_value, const Ipopt::IpoptData* ip_data,
+                         Ipopt::IpoptCalculatedQuantities* ip_cq) override;
+
+ private:
+  struct StageLayout {
+    int x = 0, u = 0;          ///< first variable index of x_k, u_k (u unused at k = N)
+    int dyn = 0, gen = 0, eq = 0;  ///< first constraint row of each block
+    std::array<int, ocp::kMaxGeneral> slack{};  ///< variable index of row i's slack, -1 if hard
+  };
+
+  /// Calls emit(row, col, value) for every Jacobian entry, in one fixed order. x may be null
+  /// (structure pass): the only x-dependent entries (terminal row) then get value 0.
+  template <typename Emit>
+  void for_each_jacobian(const double* x, Emit&& emit) const;
+  /// Same for the lower triangle of the Lagrangian Hessian.
+  template <typename Emit>
+  void for_each_hessian(double obj_factor, double lambda_terminal, Emit&& emit) const;
+
+  const ocp::OcpQp* qp_ = nullptr;
+  const ocp::OcpSolution* warm_ = nullptr;  ///< checked for sizes in set_problem
+  ocp::OcpSolution* out_ = nullptr;
+  std::vector<StageLayout> layout_;
+  int n_ = 0, m_ = 0, nnz_jac_ = 0, nnz_hess_ = 0;
+  int terminal_row_ = -1;  ///< -1 when the terminal set is inactive
+  bool finalized_ = false;
+};
+
+}  // namespace quadmpc::solvers::internal

@@ -1,0 +1,29 @@
+// The backend registry (controller.solver -> QpSolver) and the status names.
+#include "quadmpc/solvers/ipopt_solver.hpp"
+#include "quadmpc/solvers/qp_solver.hpp"
+
+namespace quadmpc::solvers {
+
+std::string_view to_string(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::kSolved: return "solved";
+    case SolveStatus::kIterationLimit: return "iteration_limit";
+    case SolveStatus::kInfeasible: return "infeasible";
+    case SolveStatus::kNumericalError: return "numerical_error";
+    case SolveStatus::kInvalidProblem: return "invalid_problem";
+  }
+  return "unknown";
+}
+
+std::unique_ptr<QpSolver> make_solver(SolverKind kind, const SolverSettings& settings) {
+  switch (kind) {
+    case SolverKind::kIpopt: return make_ipopt_solver(settings);
+    case SolverKind::kRiccati:
+      // Not available yet: the structured (Riccati) backend's author wires it in here
+      // (include "quadmpc/solvers/riccati_solver.hpp" and return its factory).
+      return nullptr;
+  }
+  return nullptr;
+}
+
+}  // namespace quadmpc::solvers
