@@ -594,6 +594,11 @@ std::string read_file(const std::string& path) {
 
 Scenario load_scenario_string(const std::string& yaml_text, const std::string& source_name,
                               const std::vector<std::string>& overrides) {
+  return load_scenario_string(yaml_text, source_name, overrides, nullptr);
+}
+
+Scenario load_scenario_string(const std::string& yaml_text, const std::string& source_name,
+                              const std::vector<std::string>& overrides, KeyLocations* key_locations) {
   Locations locations;
   Scenario scenario;
   const Node root = scenario_detail::parse_document(yaml_text, Origin{source_name, 0, 0}, false);
@@ -603,11 +608,35 @@ Scenario load_scenario_string(const std::string& yaml_text, const std::string& s
   root_slot(scenario)->decode(root, "", decoder);
   for (std::size_t i = 0; i < overrides.size(); ++i) apply_override(scenario, overrides[i], i, locations);
   scenario_detail::validate_located(scenario, source_name, locations);
+  if (key_locations) {
+    std::map<std::string, KeyLocation> entries;
+    for (const auto& [key, at] : locations) entries[key] = KeyLocation{at.source, at.line, at.column};
+    *key_locations = KeyLocations(source_name, std::move(entries));
+  }
   return scenario;
 }
 
 Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
-  return load_scenario_string(read_file(path), path, overrides);
+  return load_scenario_file(path, overrides, nullptr);
+}
+
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides,
+                            KeyLocations* locations) {
+  return load_scenario_string(read_file(path), path, overrides, locations);
+}
+
+KeyLocation KeyLocations::locate(std::string key_path) const {
+  for (;;) {
+    if (auto it = entries_.find(key_path); it != entries_.end()) return it->second;
+    if (key_path.empty()) return {source_, 0, 0};
+    const std::size_t dot = key_path.rfind('.');
+    key_path = dot == std::string::npos ? "" : key_path.substr(0, dot);
+  }
+}
+
+InputError KeyLocations::error(const std::string& key_path, const std::string& message) const {
+  const KeyLocation at = locate(key_path);
+  return InputError(at.source, at.line, at.column, key_path, message);
 }
 
 }  // namespace quadmpc

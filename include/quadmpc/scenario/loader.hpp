@@ -6,7 +6,9 @@
 // tags, several documents) are errors. Every error is an InputError whose what() is one line:
 //   "file:line:column: key.path: what is wrong (expected ..., got ...)"
 // with 1-based line and column (columns count bytes). scenarios/README.md documents every key.
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "quadmpc/common/error.hpp"
@@ -27,6 +29,36 @@ Scenario load_scenario_file(const std::string& path,
 /// "--set:<i+1>:<1 + byte offset in the argument>: ...".
 Scenario load_scenario_string(const std::string& yaml_text, const std::string& source_name,
                               const std::vector<std::string>& overrides = {});
+
+/// Where a key was last set (file or --set), 1-based; line 0 when it was never set.
+struct KeyLocation {
+  std::string source;
+  int line = 0;
+  int column = 0;
+};
+
+/// Positions of every key of a loaded scenario, for errors found after loading (e.g. a terminal
+/// level above the computed c_max). locate() falls back to the nearest recorded ancestor key,
+/// then to the source with line 0.
+class KeyLocations {
+ public:
+  KeyLocations() = default;
+  KeyLocations(std::string source, std::map<std::string, KeyLocation> entries)
+      : source_(std::move(source)), entries_(std::move(entries)) {}
+  KeyLocation locate(std::string key_path) const;
+  /// An InputError at key_path's location.
+  InputError error(const std::string& key_path, const std::string& message) const;
+
+ private:
+  std::string source_ = "<scenario>";
+  std::map<std::string, KeyLocation> entries_;
+};
+
+/// load_scenario_string that also returns where each key was set.
+Scenario load_scenario_string(const std::string& yaml_text, const std::string& source_name,
+                              const std::vector<std::string>& overrides, KeyLocations* locations);
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides,
+                            KeyLocations* locations);
 
 /// The paper's forest scenario: the embedded copy of scenarios/paper.yaml, loaded.
 Scenario default_scenario();

@@ -1,0 +1,43 @@
+#pragma once
+// What the subcommands compute and write, apart from parsing the command line (src/cli) so
+// that tests can call them directly. Nothing here prints.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "quadmpc/scenario/loader.hpp"
+#include "quadmpc/scenario/scenario.hpp"
+#include "quadmpc/sim/closed_loop.hpp"
+#include "quadmpc/sim/controller_design.hpp"
+
+namespace quadmpc::app {
+
+/// A scenario and where it came from (for error messages).
+struct LoadedScenario {
+  Scenario scenario;
+  std::string source;  ///< file path, or "<embedded paper.yaml>"
+  KeyLocations locations;  ///< where each key was set, for errors found later
+};
+/// Loads path (or the embedded paper scenario when path is empty) with the --set overrides.
+LoadedScenario load(const std::string& path, const std::vector<std::string>& overrides);
+
+/// `quadmpc analyze` as JSON and as text.
+nlohmann::json analysis_json(const Scenario& s, const sim::ControllerDesign& d);
+std::string analysis_text(const Scenario& s, const sim::ControllerDesign& d);
+
+nlohmann::json summary_json(const sim::Summary& s);
+std::string summary_text(const sim::Summary& s, const std::filesystem::path& out_dir);
+
+/// The fresh default output folder: ./<name>, else ./<name>-2, -3, ...
+std::filesystem::path fresh_output_dir(const std::string& scenario_name);
+
+/// Writes log.csv, summary.json and scenario.resolved.yaml into dir (created if needed), each
+/// atomically.
+void write_run(const std::filesystem::path& dir, const Scenario& s, const sim::RunResult& r);
+
+/// log.csv text for r.
+std::string log_csv(const sim::RunResult& r);
+
+}  // namespace quadmpc::app

@@ -1,0 +1,63 @@
+#pragma once
+// Luenberger observer of the 10 model states and the 3-axis wind on the augmented model
+// (PAPER_NOTES "Disturbance, noise, observer"):
+//   [s; d]+ = A_aug [s; d] + B_aug u + L (y - C_aug [s; d]),
+//   A_aug = [[A, B_d], [0, I3]], B_aug = [B; 0], C_aug = [I10, 0] (C = I, C_d = 0).
+// The paper writes the predictor form; we run the same observer in its current-estimate form so
+// that the measurement of step k is used at step k:
+//   predict  z- = A_aug z + B_aug u_{k-1},   correct  z = z- + L_f (y_k - C_aug z-),
+// with L_f = A_aug^-1 L. Its error obeys e_k = (I - L_f C_aug) A_aug e_{k-1}, whose eigenvalues
+// are those of A_aug (I - L_f C_aug) = A_aug - L C_aug: exactly the placed ones.
+#include <complex>
+#include <string>
+#include <vector>
+
+#include "quadmpc/common/types.hpp"
+#include "quadmpc/model/linear_model.hpp"
+
+namespace quadmpc::observer {
+
+using AugmentedInputMatrix = Eigen::Matrix<double, kAugmented, kInputs>;
+using AugmentedOutputMatrix = Eigen::Matrix<double, kStates, kAugmented>;
+
+struct AugmentedModel {
+  AugmentedMatrix A;
+  AugmentedInputMatrix B;
+  AugmentedOutputMatrix C;
+};
+AugmentedModel augment(const model::DiscreteModel& m);
+
+/// Gain design by pole placement of A_aug - L C_aug (SLICOT SB01BD on the dual system).
+struct ObserverDesign {
+  ObserverGainMatrix L = ObserverGainMatrix::Zero();
+  std::vector<std::complex<double>> achieved;  ///< eigenvalues of A_aug - L C_aug
+  double max_eigenvalue_error = 0.0;           ///< against the requested ones
+  int observability_rank = 0;                  ///< rank of (A, C) observability matrix
+  int hautus_rank = 0;                         ///< rank [[I - A, -B_d], [C, C_d]] (13 wanted)
+  bool ok = false;
+  std::string error;
+};
+ObserverDesign design_observer(const model::DiscreteModel& m,
+                               const std::vector<std::complex<double>>& eigenvalues);
+
+class LuenbergerObserver {
+ public:
+  LuenbergerObserver(const AugmentedModel& model, const ObserverGainMatrix& L);
+  /// Starts from the first measurement with a zero disturbance estimate.
+  void reset(const StateVector& y0);
+  /// Predicts with the input applied over the last period (deviation) and corrects with the
+  /// measurement y of this step.
+  void update(const InputVector& u_prev, const StateVector& y);
+  /// The current-form gain L_f = A_aug^-1 L.
+  const ObserverGainMatrix& filter_gain() const { return Lf_; }
+  StateVector state() const { return z_.head<kStates>(); }
+  DisturbanceVector disturbance() const { return z_.tail<kDisturbances>(); }
+  const AugmentedVector& augmented() const { return z_; }
+
+ private:
+  AugmentedModel model_;
+  ObserverGainMatrix Lf_;
+  AugmentedVector z_ = AugmentedVector::Zero();
+};
+
+}  // namespace quadmpc::observer

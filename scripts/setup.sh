@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# quadmpc set-up on Debian 12: installs what is missing (apt-get, idempotent), builds Release
+# into build/, then either runs the default scenario or the whole test suite.
+#   scripts/setup.sh run     # install, build, run the paper forest (build/quadmpc run)
+#   scripts/setup.sh test    # install, build, run every test (ctest)
+#   scripts/setup.sh build   # install and build only
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(
+  build-essential cmake pkg-config gfortran
+  libeigen3-dev libyaml-cpp-dev coinor-libipopt-dev libcli11-dev libgtest-dev
+  libslicot-dev liblapack-dev libblas-dev nlohmann-json3-dev libbenchmark-dev
+  python3-matplotlib python3-numpy
+)
+
+install_missing() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    echo "setup: all ${#PACKAGES[@]} packages present"
+    return
+  fi
+  echo "setup: installing ${missing[*]}"
+  local sudo=()
+  [ "$(id -u)" -eq 0 ] || sudo=(sudo)
+  "${sudo[@]}" apt-get update -q
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+build() {
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@"
+  cmake --build build -j"$(nproc)"
+}
+
+mode=${1:-run}
+case "$mode" in
+  run)
+    install_missing
+    build
+    ./build/quadmpc run --out build/runs/paper
+    ;;
+  test)
+    install_missing
+    build
+    (cd build && ctest --output-on-failure -j"$(nproc)")
+    ;;
+  build)
+    install_missing
+    build
+    ;;
+  *)
+    echo "usage: scripts/setup.sh [run|test|build]" >&2
+    exit 2
+    ;;
+esac

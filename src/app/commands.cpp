@@ -1,0 +1,196 @@
+#include "quadmpc/app/commands.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "quadmpc/io/files.hpp"
+#include "quadmpc/scenario/loader.hpp"
+
+namespace quadmpc::app {
+
+namespace {
+
+template <typename M>
+nlohmann::json matrix_json(const M& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+std::string fmt(double v, int precision = 6) {
+  std::ostringstream s;
+  s.precision(precision);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+LoadedScenario load(const std::string& path, const std::vector<std::string>& overrides) {
+  LoadedScenario l;
+  if (path.empty()) {
+    l.source = "<embedded paper.yaml>";
+    l.scenario = load_scenario_string(default_scenario_yaml(), l.source, overrides, &l.locations);
+  } else {
+    l.source = path;
+    l.scenario = load_scenario_file(path, overrides, &l.locations);
+  }
+  return l;
+}
+
+nlohmann::json analysis_json(const Scenario& s, const sim::ControllerDesign& d) {
+  nlohmann::json j;
+  j["scenario"] = s.name;
+  j["discretization"] = s.controller.discretization == Discretization::kZoh ? "zoh" : "euler";
+  j["dt"] = s.controller.dt;
+  j["vehicle"] = {{"mass", s.vehicle.mass},
+                  {"arm_length", s.vehicle.arm_length},
+                  {"inertia", {s.vehicle.inertia(0), s.vehicle.inertia(1), s.vehicle.inertia(2)}},
+                  {"yaw_moment_coefficient", s.vehicle.yaw_moment_coefficient},
+                  {"radius", s.vehicle.radius},
+                  {"gravity", s.gravity},
+                  {"hover_force_per_rotor", d.params.hover_force()}};
+  j["units"] = {{"state", "[x, y, z] m, [vx, vy, vz] m/s, [phi, theta] rad, [phidot, thetadot] rad/s"},
+                {"input", "rotor force deviation from m g / 4, N"},
+                {"disturbance", "wind acceleration, m/s^2"}};
+  j["Ac"] = matrix_json(d.continuous.Ac);
+  j["Bc"] = matrix_json(d.continuous.Bc);
+  j["A"] = matrix_json(d.discrete.A);
+  j["B"] = matrix_json(d.discrete.B);
+  j["Bd"] = matrix_json(d.discrete.Bd);
+  j["Q"] = matrix_json(d.Q);
+  j["R"] = matrix_json(d.R);
+  j["P"] = matrix_json(d.dare.P);
+  j["K"] = matrix_json(d.dare.K);
+  j["dare_residual"] = d.dare.residual;
+  j["closed_loop_spectral_radius"] = d.dare.closed_loop_spectral_radius;
+  j["controllability_rank"] = d.controllability_rank;
+  j["observability_rank"] = d.observer.observability_rank;
+  j["hautus_rank"] = d.observer.hautus_rank;
+  j["observer_gain"] = matrix_json(d.observer.L);
+  nlohmann::json eig = nlohmann::json::array();
+  for (const auto& z : d.observer.achieved) eig.push_back({z.real(), z.imag()});
+  j["observer_eigenvalues"] = eig;
+  nlohmann::json req = nlohmann::json::array();
+  for (const auto& z : s.observer.eigenvalues) req.push_back({z.real(), z.imag()});
+  j["observer_eigenvalues_requested"] = req;
+  j["observer_eigenvalue_error"] = d.observer.max_eigenvalue_error;
+  j["terminal_set"] = {{"c", d.terminal_level},
+                       {"c_max", number_or_null(d.terminal_at_goal.c_max)},
+                       {"binding", d.terminal_at_goal.binding},
+                       {"evaluated_at", "final goal, hover target without wind, halfplanes facing the goal"}};
+  return j;
+}
+
+std::string analysis_text(const Scenario& s, const sim::ControllerDesign& d) {
+  std::ostringstream o;
+  o.precision(6);
+  o << "scenario " << s.name << ": linear model at hover, "
+    << (s.controller.discretization == Discretization::kZoh ? "exact zero-order hold" : "forward Euler")
+    << ", dt = " << s.controller.dt << " s\n";
+  o << "  vehicle: m = " << s.vehicle.mass << " kg, L = " << s.vehicle.arm_length << " m, I = diag("
+    << s.vehicle.inertia(0) << ", " << s.vehicle.inertia(1) << ", " << s.vehicle.inertia(2)
+    << ") kg m^2, hover force " << d.params.hover_force() << " N per rotor\n";
+  o << "  controllability rank of (A, B): " << d.controllability_rank << " of " << kStates << "\n";
+  o << "  DARE: relative residual " << d.dare.residual << ", spectral radius of A - BK "
+    << d.dare.closed_loop_spectral_radius << "\n";
+  o << "  LQR gain K (u = -K e), 4 x 10:\n";
+  for (int i = 0; i < kInputs; ++i) {
+    o << "    ";
+    for (int jj = 0; jj < kStates; ++jj) o << (jj ? " " : "") << fmt(d.dare.K(i, jj), 4);
+    o << "\n";
+  }
+  o << "  observability rank of (A, C): " << d.observer.observability_rank << " of " << kStates
+    << "; Hautus rank of the augmented system: " << d.observer.hautus_rank << " of " << kAugmented << "\n";
+  o << "  observer eigenvalues of A_aug - L C_aug (achieved):";
+  for (const auto& z : d.observer.achieved) {
+    o << " " << fmt(z.real(), 5);
+    if (z.imag() != 0.0) o << (z.imag() > 0 ? "+" : "") << fmt(z.imag(), 5) << "i";
+  }
+  o << "\n  largest eigenvalue error: " << d.observer.max_eigenvalue_error << "\n";
+  o << "  terminal set e'Pe <= c: c = " << d.terminal_level << ", c_max = " << d.terminal_at_goal.c_max
+    << " (binding: " << d.terminal_at_goal.binding << ", at the final goal)\n";
+  return o.str();
+}
+
+nlohmann::json summary_json(const sim::Summary& s) {
+  nlohmann::json j;
+  j["name"] = s.name;
+  j["seed"] = s.seed;
+  j["reached_goal"] = s.reached_goal;
+  j["time_to_goal"] = s.time_to_goal ? nlohmann::json(*s.time_to_goal) : nlohmann::json(nullptr);
+  j["steps_to_goal"] = s.steps_to_goal >= 0 ? nlohmann::json(s.steps_to_goal) : nlohmann::json(nullptr);
+  j["final_position_error"] = s.final_position_error;
+  j["steady_state_error"] = s.steady_state_error;
+  j["min_clearance"] = number_or_null(s.min_clearance);
+  j["collisions"] = s.collisions;
+  j["max_tilt"] = s.max_tilt;
+  j["max_yaw"] = s.max_yaw;
+  j["solver_failures"] = s.solver_failures;
+  j["fallbacks"] = s.fallbacks;
+  j["terminal_relaxed_steps"] = s.terminal_relaxed_steps;
+  j["soft_violation_steps"] = s.soft_violation_steps;
+  j["solve_time_ms"] = {{"mean", s.solve_time_ms.mean}, {"p50", s.solve_time_ms.p50},
+                        {"p95", s.solve_time_ms.p95}, {"max", s.solve_time_ms.max}};
+  j["wall_time_s"] = s.wall_time_s;
+  j["steps"] = s.steps;
+  j["stage2_start_time"] = s.stage2_start_time ? nlohmann::json(*s.stage2_start_time) : nlohmann::json(nullptr);
+  j["disturbance_estimate_error"] = s.disturbance_estimate_error;
+  j["disturbance_converged_time"] =
+      s.disturbance_converged_time ? nlohmann::json(*s.disturbance_converged_time) : nlohmann::json(nullptr);
+  j["state_estimate_rmse"] = s.state_estimate_rmse;
+  j["position_estimate_rmse"] = s.position_estimate_rmse;
+  j["terminal_c_max"] = number_or_null(s.terminal_c_max);
+  j["terminal_binding"] = s.terminal_binding;
+  j["units"] = {{"time", "s"}, {"distance", "m"}, {"angle", "rad"}, {"disturbance", "m/s^2"},
+                {"solve_time_ms", "ms"}};
+  return j;
+}
+
+std::string summary_text(const sim::Summary& s, const std::filesystem::path& out_dir) {
+  std::ostringstream o;
+  o.precision(4);
+  o << s.name << " (seed " << s.seed << "): ";
+  if (s.reached_goal) o << "goal reached at t = " << *s.time_to_goal << " s";
+  else o << "goal NOT reached";
+  o << ", final error " << s.final_position_error << " m, " << s.collisions << " collisions, min clearance "
+    << s.min_clearance << " m\n";
+  o << "  max tilt " << s.max_tilt << " rad, max yaw " << s.max_yaw << " rad, stage 2 from t = "
+    << (s.stage2_start_time ? fmt(*s.stage2_start_time, 4) + " s" : std::string("never")) << "\n";
+  o << "  solves: " << s.steps << " steps, " << s.solver_failures << " failures, " << s.fallbacks
+    << " fallbacks; solve time mean " << s.solve_time_ms.mean << " ms, p95 " << s.solve_time_ms.p95
+    << " ms, max " << s.solve_time_ms.max << " ms; wall time " << s.wall_time_s << " s\n";
+  o << "  disturbance estimate error " << s.disturbance_estimate_error << " m/s^2, state estimate RMSE "
+    << s.state_estimate_rmse << "\n";
+  o << "  wrote " << (out_dir / "log.csv").string() << ", summary.json, scenario.resolved.yaml\n";
+  return o.str();
+}
+
+std::filesystem::path fresh_output_dir(const std::string& scenario_name) {
+  std::filesystem::path p = scenario_name;
+  for (int i = 2; std::filesystem::exists(p); ++i) p = scenario_name + "-" + std::to_string(i);
+  return p;
+}
+
+std::string log_csv(const sim::RunResult& r) {
+  std::string out;
+  out.reserve(r.log.size() * 1200 + 2000);
+  sim::append_csv_header(out);
+  for (const auto& row : r.log) sim::append_csv_row(out, row);
+  return out;
+}
+
+void write_run(const std::filesystem::path& dir, const Scenario& s, const sim::RunResult& r) {
+  std::filesystem::create_directories(dir);
+  io::write_file_atomic(dir / "scenario.resolved.yaml", to_yaml(s));
+  io::write_file_atomic(dir / "log.csv", log_csv(r));
+  io::write_file_atomic(dir / "summary.json", summary_json(r.summary).dump(2) + "\n");
+}
+
+}  // namespace quadmpc::app

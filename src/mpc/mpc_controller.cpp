@@ -1,0 +1,161 @@
+#include "quadmpc/mpc/mpc_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace quadmpc::mpc {
+
+std::string_view to_string(InputSource source) {
+  switch (source) {
+    case InputSource::kOptimal: return "optimal";
+    case InputSource::kShiftedPlan: return "shifted_plan";
+    case InputSource::kLqr: return "lqr";
+  }
+  return "unknown";
+}
+
+MpcController::MpcController(const MpcModel& model, SolverKind solver,
+                             const solvers::SolverSettings& settings)
+    : model_(model), solver_(solvers::make_solver(solver, settings)), settings_(settings) {
+  const int n = std::max(model.stage1_horizon, model.stage2_horizon);
+  qp_.resize(n);
+  qp_.resize(model.stage1_horizon);
+}
+
+void MpcController::build(const MpcInput& in, ocp::OcpQp& qp) const {
+  const int N = in.stage2 ? model_.stage2_horizon : model_.stage1_horizon;
+  qp.resize(N);
+  qp.x0 = in.x_hat;
+  const StateVector b = model_.Bd * in.d_hat;
+  const int nh = in.region ? in.region->size() : 0;
+  // Stage cost (x - x_r)'Q(x - x_r) + (u - u_r)'R(u - u_r) in the QP's 1/2 z'Hz + h'z form.
+  for (int k = 0; k <= N; ++k) {
+    ocp::Stage& st = qp.stages[static_cast<std::size_t>(k)];
+    st.A = model_.A;
+    st.B = model_.B;
+    st.b = b;
+    const StateMatrix& W = (k == N && in.stage2) ? model_.P : model_.Q;
+    st.Q = 2.0 * W;
+    st.q = -2.0 * W * in.x_r;
+    st.R = 2.0 * model_.R;
+    st.r = -2.0 * model_.R * in.u_r;
+    st.x_lb = model_.x_lb;
+    st.x_ub = model_.x_ub;
+    st.u_lb = model_.u_lb;
+    st.u_ub = model_.u_ub;
+    // Halfplanes n'p >= offset on predicted positions k >= 1 (x_0 is given), soft:
+    // -n_x x - n_y y - s <= -offset.
+    const int rows = k == 0 ? 0 : nh;
+    st.resize_general(rows);
+    for (int i = 0; i < rows; ++i) {
+      const auto& h = (*in.region)[i];
+      st.G(i, state_index::kX) = -h.normal.x();
+      st.G(i, state_index::kY) = -h.normal.y();
+      st.g(i) = -h.offset;
+      st.soft(i) = model_.soft_penalty;
+    }
+    if (model_.zero_yaw_torque && k < N) {
+      st.resize_equality(1);
+      st.E.row(0) = InputVector(1.0, -1.0, 1.0, -1.0).transpose();
+    } else {
+      st.resize_equality(0);
+    }
+  }
+  qp.terminal.active = in.stage2 && in.terminal_level > 0.0;
+  qp.terminal.P = model_.P;
+  qp.terminal.center = in.x_r;
+  qp.terminal.level = in.terminal_level;
+}
+
+bool MpcController::usable(const ocp::OcpQp& qp, const ocp::OcpSolution& sol,
+                           const solvers::SolveResult& r) const {
+  if (r.status != solvers::SolveStatus::kSolved) return false;
+  if (static_cast<int>(sol.u.size()) != qp.horizon || static_cast<int>(sol.x.size()) != qp.horizon + 1)
+    return false;
+  const InputVector& u0 = sol.u[0];
+  if (!u0.allFinite()) return false;
+  constexpr double kBoundTolerance = 1e-6;  // [N]
+  return ((u0 - model_.u_ub).array() <= kBoundTolerance).all() &&
+         ((model_.u_lb - u0).array() <= kBoundTolerance).all();
+}
+
+InputVector MpcController::lqr_input(const MpcInput& in) const {
+  InputVector u = in.u_r - model_.K * (in.x_hat - in.x_r);
+  if (!u.allFinite()) u = in.u_r.allFinite() ? in.u_r : InputVector::Zero();
+  if (model_.zero_yaw_torque) {
+    const InputVector e(1.0, -1.0, 1.0, -1.0);
+    u -= e * (e.dot(u) / e.squaredNorm());
+  }
+  return u.cwiseMax(model_.u_lb).cwiseMin(model_.u_ub);
+}
+
+void MpcController::shift_into_warm_start(const ocp::OcpQp& qp) {
+  // Shifted previous solution, only when its horizon matches the new problem.
+  have_warm_ = plan_age_ == 0 && static_cast<int>(plan_.u.size()) == qp.horizon;
+  if (!have_warm_) return;
+  warm_ = plan_;
+  const int N = qp.horizon;
+  for (int k = 0; k < N; ++k) {
+    const std::size_t j = static_cast<std::size_t>(std::min(k + 1, N - 1));
+    warm_.u[static_cast<std::size_t>(k)] = plan_.u[j];
+    warm_.pi[static_cast<std::size_t>(k)] = plan_.pi[j];
+    warm_.mu_u_lb[static_cast<std::size_t>(k)] = plan_.mu_u_lb[j];
+    warm_.mu_u_ub[static_cast<std::size_t>(k)] = plan_.mu_u_ub[j];
+    warm_.nu[static_cast<std::size_t>(k)] = plan_.nu[j];
+  }
+  for (int k = 0; k <= N; ++k) {
+    const std::size_t j = static_cast<std::size_t>(std::min(k + 1, N));
+    const std::size_t kk = static_cast<std::size_t>(k);
+    warm_.x[kk] = plan_.x[j];
+    warm_.mu_x_lb[kk] = plan_.mu_x_lb[j];
+    warm_.mu_x_ub[kk] = plan_.mu_x_ub[j];
+    const int ng = qp.stages[kk].num_general();
+    if (plan_.s[j].size() == ng) {
+      warm_.s[kk] = plan_.s[j];
+      warm_.mu_g[kk] = plan_.mu_g[j];
+      warm_.mu_s[kk] = plan_.mu_s[j];
+    } else {
+      warm_.s[kk].setZero(ng);
+      warm_.mu_g[kk].setZero(ng);
+      warm_.mu_s[kk].setZero(ng);
+    }
+  }
+  warm_.x[0] = qp.x0;
+}
+
+MpcOutput MpcController::step(const MpcInput& in) {
+  MpcOutput out;
+  build(in, qp_);
+  shift_into_warm_start(qp_);
+  out.result = solver_->solve(qp_, have_warm_ ? &warm_ : nullptr, solution_);
+  bool ok = usable(qp_, solution_, out.result);
+  if (!ok && qp_.terminal.active) {
+    // The terminal set can be out of reach from far away: keep the terminal cost, drop the set.
+    qp_.terminal.active = false;
+    out.terminal_relaxed = true;
+    out.result = solver_->solve(qp_, nullptr, solution_);
+    ok = usable(qp_, solution_, out.result);
+  }
+  if (ok) {
+    out.u = solution_.u[0];
+    out.source = InputSource::kOptimal;
+    for (const auto& s : solution_.s)
+      if (s.size() > 0) out.max_soft_violation = std::max(out.max_soft_violation, s.maxCoeff());
+    plan_ = solution_;
+    plan_age_ = 0;
+    return out;
+  }
+  // Fallbacks: the previous plan, shifted by the steps since it was made, else LQR.
+  if (plan_age_ >= 0 && plan_age_ + 1 < static_cast<int>(plan_.u.size())) {
+    ++plan_age_;
+    out.u = plan_.u[static_cast<std::size_t>(plan_age_)];
+    out.source = InputSource::kShiftedPlan;
+    if (out.u.allFinite()) return out;
+  }
+  plan_age_ = -1;
+  out.u = lqr_input(in);
+  out.source = InputSource::kLqr;
+  return out;
+}
+
+}  // namespace quadmpc::mpc

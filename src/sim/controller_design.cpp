@@ -1,0 +1,78 @@
+#include "quadmpc/sim/controller_design.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "quadmpc/common/error.hpp"
+#include "quadmpc/design/rank.hpp"
+#include "quadmpc/obstacles/convexify.hpp"
+#include "quadmpc/ocp/ocp_qp.hpp"
+
+namespace quadmpc::sim {
+
+StateMatrix state_weight(const Weights& w) {
+  StateVector d;
+  d << w.position_xy, w.position_xy, w.position_z, w.velocity, w.velocity, w.velocity, w.angle,
+      w.angle, w.angular_rate, w.angular_rate;
+  return d.asDiagonal();
+}
+
+InputWeightMatrix input_weight(const Weights& w) {
+  return InputWeightMatrix::Identity() * w.input;
+}
+
+std::vector<design::PositionHalfplane> halfplanes_facing(const Scenario& s, double inflation,
+                                                         const Eigen::Vector2d& p) {
+  obstacles::FreeRegion region;
+  obstacles::convexify(s.obstacles, inflation, p, {}, region);
+  std::vector<design::PositionHalfplane> out;
+  for (const auto& h : region) out.push_back({h.normal, h.offset});
+  return out;
+}
+
+ControllerDesign design_controller(const Scenario& s, const KeyLocations& where) {
+  ControllerDesign d;
+  const auto& c = s.controller;
+  d.params = plant::QuadrotorParams::from(s.vehicle, s.gravity);
+  d.continuous = model::linearize_at_hover(d.params);
+  d.discrete = model::discretize(d.continuous, c.dt, c.discretization);
+  d.Q = state_weight(c.weights);
+  d.R = input_weight(c.weights);
+  d.controllability_rank = design::controllability_rank(d.discrete.A, d.discrete.B);
+
+  d.dare = design::solve_dare(d.discrete.A, d.discrete.B, d.Q, d.R);
+  if (!d.dare.ok)
+    throw where.error("controller.weights", "no stabilising Riccati solution for these weights (" + d.dare.error + ")");
+
+  d.observer = observer::design_observer(d.discrete, s.observer.eigenvalues);
+  if (!d.observer.ok)
+    throw where.error("observer.eigenvalues", "pole placement failed (" + d.observer.error + ")");
+
+  const double hover = d.params.hover_force();
+  d.u_lb = InputVector::Constant(-hover);  // rotor force >= 0
+  d.u_ub = InputVector::Constant(hover);   // rotor force <= m g / 2
+  d.x_lb = StateVector::Constant(-ocp::kInf);
+  d.x_ub = StateVector::Constant(ocp::kInf);
+  d.x_lb(state_index::kPhi) = d.x_lb(state_index::kTheta) = -c.max_tilt;
+  d.x_ub(state_index::kPhi) = d.x_ub(state_index::kTheta) = c.max_tilt;
+  d.inflation = s.vehicle.radius + c.obstacle_margin;
+
+  StateVector s_r = StateVector::Zero();
+  s_r.head<3>() = s.goal_position;
+  const auto rows = design::terminal_constraints(
+      s_r, InputVector::Zero(), d.dare.K, c.max_tilt, d.u_lb, d.u_ub,
+      halfplanes_facing(s, d.inflation, s.goal_position.head<2>()));
+  d.terminal_at_goal = design::largest_terminal_level(d.dare.P, rows);
+  d.terminal_level = c.stage2_terminal_level;
+  if (c.stage2_terminal_level > d.terminal_at_goal.c_max) {
+    std::ostringstream msg;
+    msg.precision(6);
+    msg << "terminal level above the largest safe level (expected c <= c_max = "
+        << d.terminal_at_goal.c_max << ", bound by " << d.terminal_at_goal.binding << ", got "
+        << c.stage2_terminal_level << ")";
+    throw where.error("controller.stage2.terminal_level", msg.str());
+  }
+  return d;
+}
+
+}  // namespace quadmpc::sim

@@ -1,0 +1,101 @@
+#include <gtest/gtest.h>
+
+#include "quadmpc/design/riccati.hpp"
+#include "quadmpc/model/linear_model.hpp"
+#include "quadmpc/mpc/mpc_controller.hpp"
+
+using namespace quadmpc;
+
+namespace {
+mpc::MpcModel paper_mpc_model() {
+  const auto prm = plant::QuadrotorParams::from(VehicleParams{}, 9.81);
+  const auto m = model::discretize(model::linearize_at_hover(prm), 0.1, Discretization::kZoh);
+  mpc::MpcModel mm;
+  mm.A = m.A;
+  mm.B = m.B;
+  mm.Bd = m.Bd;
+  mm.Q = StateMatrix::Identity();
+  mm.R = 0.02 * InputWeightMatrix::Identity();
+  const auto dare = design::solve_dare(mm.A, mm.B, mm.Q, mm.R);
+  EXPECT_TRUE(dare.ok);
+  mm.P = dare.P;
+  mm.K = dare.K;
+  mm.x_lb = StateVector::Constant(-ocp::kInf);
+  mm.x_ub = StateVector::Constant(ocp::kInf);
+  mm.u_lb = InputVector::Constant(-prm.hover_force());
+  mm.u_ub = InputVector::Constant(prm.hover_force());
+  return mm;
+}
+}  // namespace
+
+TEST(MpcController, UnconstrainedStage2EqualsLqr) {
+  // With the DARE terminal cost, the unconstrained finite-horizon problem is the infinite-horizon
+  // LQR: its first input is u_r - K (x - x_r) exactly.
+  for (bool yaw_equality : {false, true}) {
+    mpc::MpcModel mm = paper_mpc_model();
+    mm.u_lb.setConstant(-1e3);
+    mm.u_ub.setConstant(1e3);
+    mm.zero_yaw_torque = yaw_equality;
+    mpc::MpcController c(mm, SolverKind::kIpopt, solvers::SolverSettings{});
+    mpc::MpcInput in;
+    in.x_hat << 0.3, -0.2, 0.1, 0.05, 0.0, 0.0, 0.01, -0.02, 0.0, 0.0;
+    in.x_r.head<3>() = Vector3(1.0, 0.5, 1.0);
+    in.stage2 = true;
+    in.terminal_level = 0.0;  // set inactive: unconstrained
+    const auto out = c.step(in);
+    ASSERT_EQ(out.source, mpc::InputSource::kOptimal);
+    const InputVector lqr = in.u_r - mm.K * (in.x_hat - in.x_r);
+    if (!yaw_equality) {
+      EXPECT_LT((out.u - lqr).norm(), 1e-6 * (1 + lqr.norm())) << out.u.transpose() << " vs " << lqr.transpose();
+    } else {
+      // LQR's yaw torque is zero by symmetry of this model, so the equality does not bind.
+      EXPECT_NEAR(InputVector(1, -1, 1, -1).dot(lqr), 0.0, 1e-9);
+      EXPECT_LT((out.u - lqr).norm(), 1e-6 * (1 + lqr.norm()));
+    }
+  }
+}
+
+TEST(MpcController, BuildsSoftHalfplanesOnPredictedPositionsOnly) {
+  mpc::MpcModel mm = paper_mpc_model();
+  mpc::MpcController c(mm, SolverKind::kIpopt, solvers::SolverSettings{});
+  obstacles::FreeRegion region;
+  region.push_back({Eigen::Vector2d(1.0, 0.0), 2.0, 0});
+  mpc::MpcInput in;
+  in.region = &region;
+  ocp::OcpQp qp;
+  c.build(in, qp);
+  ASSERT_EQ(qp.horizon, mm.stage1_horizon);
+  EXPECT_EQ(qp.stages[0].num_general(), 0);
+  for (int k = 1; k <= qp.horizon; ++k) {
+    ASSERT_EQ(qp.stages[k].num_general(), 1);
+    EXPECT_EQ(qp.stages[k].G(0, 0), -1.0);
+    EXPECT_EQ(qp.stages[k].g(0), -2.0);
+    EXPECT_GT(qp.stages[k].soft(0), 0.0);
+  }
+  EXPECT_FALSE(qp.terminal.active);
+}
+
+TEST(MpcController, HalfplaneHoldsAndFailingSolveFallsBack) {
+  mpc::MpcModel mm = paper_mpc_model();
+  mpc::MpcController c(mm, SolverKind::kIpopt, solvers::SolverSettings{});
+  obstacles::FreeRegion region;
+  region.push_back({Eigen::Vector2d(-1.0, 0.0), -0.5, 0});  // x <= 0.5
+  mpc::MpcInput in;
+  in.region = &region;
+  in.x_r.head<3>() = Vector3(3.0, 0.0, 0.0);  // target beyond the halfplane
+  const auto out = c.step(in);
+  ASSERT_EQ(out.source, mpc::InputSource::kOptimal);
+  for (const auto& x : c.last_solution().x) EXPECT_LE(x(0), 0.5 + 1e-6);  // exact penalty: holds
+  // A solver that always fails: shifted plan first, then LQR, and always a finite input.
+  solvers::SolverSettings one;
+  one.max_iterations = 0;
+  c.set_solver(solvers::make_solver(SolverKind::kIpopt, one));
+  const auto f1 = c.step(in);
+  EXPECT_EQ(f1.source, mpc::InputSource::kShiftedPlan);
+  EXPECT_TRUE(f1.u.allFinite());
+  mpc::MpcOutput f;
+  for (int i = 0; i < 12; ++i) f = c.step(in);
+  EXPECT_EQ(f.source, mpc::InputSource::kLqr);
+  EXPECT_TRUE(f.u.allFinite());
+  EXPECT_TRUE(((f.u - mm.u_ub).array() <= 1e-12).all());
+}
