@@ -1,0 +1,101 @@
+// select() and DenseQpSolver::solve() must not allocate: this executable replaces malloc (glibc
+// lets a program interpose it; the real one is __libc_malloc) with a counting wrapper that is
+// switched on only around the calls under test. Skipped under AddressSanitizer, which owns
+// malloc itself.
+#include <atomic>
+#include <cstddef>
+
+#include <gtest/gtest.h>
+
+#include "quadmpc/target/target_selector.hpp"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define QUADMPC_COUNT_MALLOC 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define QUADMPC_COUNT_MALLOC 0
+#endif
+#endif
+#if !defined(QUADMPC_COUNT_MALLOC) && defined(__GLIBC__)
+#define QUADMPC_COUNT_MALLOC 1
+#endif
+#if !defined(QUADMPC_COUNT_MALLOC)
+#define QUADMPC_COUNT_MALLOC 0
+#endif
+
+#if QUADMPC_COUNT_MALLOC
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_mallocs{0};
+}  // namespace
+extern "C" void* __libc_malloc(std::size_t size);
+extern "C" void* malloc(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
+  return __libc_malloc(size);
+}
+#endif
+
+namespace quadmpc::target {
+namespace {
+
+#if QUADMPC_COUNT_MALLOC
+struct CountMallocs {
+  CountMallocs() {
+    g_mallocs = 0;
+    g_counting = true;
+  }
+  ~CountMallocs() { g_counting = false; }
+  long count() const { return g_mallocs.load(); }
+};
+#endif
+
+TEST(NoAllocation, SelectDoesNotAllocate) {
+#if !QUADMPC_COUNT_MALLOC
+  GTEST_SKIP() << "malloc counting needs glibc without AddressSanitizer";
+#else
+  {  // The counter itself works.
+    CountMallocs counter;
+    void* volatile p = std::malloc(16);
+    EXPECT_EQ(counter.count(), 1);
+    std::free(p);
+  }
+  // Euler hover model (see test_target_selector.cpp), filled minimally.
+  SteadyStateModel model;
+  const double m = 0.468, L = 0.225, I = 4.856e-3, g = 9.81, dt = 0.1;
+  model.A.setIdentity();
+  model.A(0, 3) = model.A(1, 4) = model.A(2, 5) = dt;
+  model.A(3, 7) = g * dt;
+  model.A(4, 6) = -g * dt;
+  model.A(6, 8) = model.A(7, 9) = dt;
+  model.B.row(5).setConstant(dt / m);
+  model.B(8, 1) = L / I * dt;
+  model.B(8, 3) = -L / I * dt;
+  model.B(9, 2) = L / I * dt;
+  model.B(9, 0) = -L / I * dt;
+  model.Bd.middleRows<3>(3) = dt * Matrix3::Identity();
+  TargetBounds bounds;
+  bounds.x_lb(6) = bounds.x_lb(7) = -0.5;
+  bounds.x_ub(6) = bounds.x_ub(7) = 0.5;
+  bounds.u_lb.setConstant(-m * g / 4);
+  bounds.u_ub.setConstant(m * g / 4);
+  Eigen::MatrixXd E(1, 4);
+  E << 1, -1, 1, -1;
+  TargetSelector selector;
+  selector.configure(model, bounds, E);
+  const Vector3 r(1.0, 2.0, 3.0);
+  TargetResult exact, best;
+  long count = 0;
+  {
+    CountMallocs counter;
+    exact = selector.select(r, DisturbanceVector(1.0, -0.5, 0.2));  // exact path
+    best = selector.select(r, DisturbanceVector(6.0, 0.0, 0.0));    // fallback path
+    count = counter.count();
+  }
+  EXPECT_EQ(exact.status, TargetStatus::kExact);
+  EXPECT_EQ(best.status, TargetStatus::kBestEffort);
+  EXPECT_EQ(count, 0);
+#endif
+}
+
+}  // namespace
+}  // namespace quadmpc::target
