@@ -12,14 +12,15 @@ struct IpoptOptions {
   double warm_mu_init = 1e-6;        ///< initial barrier parameter of a warm-started solve
   double warm_bound_push = 1e-8;     ///< warm_start_{bound,slack_bound,mult_bound}_push/frac
   bool mumps_scaling = false;        ///< MUMPS scaling (off: 15-25 % faster on these QPs)
-  bool adaptive_mu = false;          ///< mu_strategy adaptive instead of monotone
+  bool adaptive_mu = true;           ///< mu_strategy adaptive (fewer iterations here) or monotone
 };
 
 /// Ipopt on the sparse formulation: variables x_0..x_N, u_0..u_{N-1} and one slack per soft
 /// general row; x_0 = x0 as equality rows (their multipliers give lam0); the terminal set as
-/// a quadratic inequality. One IpoptApplication per solver object: a solver object must not
-/// be used by two threads at once (separate objects in separate threads are fine, see
-/// tests/solvers/test_ipopt.cpp, IpoptThreads).
+/// a quadratic inequality. One IpoptApplication per solver object; a solver object must not be
+/// used by two threads at once. Separate objects in separate threads are safe but do not run
+/// in parallel: Debian's sequential MUMPS is not thread-safe (concurrent factorisations crash
+/// the process), so every solve holds one process-wide lock. Parallel sweeps: use processes.
 std::unique_ptr<QpSolver> make_ipopt_solver(const SolverSettings& settings,
                                             const IpoptOptions& options = {});
 
