@@ -525,9 +525,21 @@ SlotPtr root_slot(Scenario& s) {
             {"random_tilt", number(c.random_tilt)},
             {"soft_penalty", number(c.soft_penalty)},
             {"stage2_switch_margin", number(c.stage2_switch_margin)},
-            {"max_iterations", integer(c.max_iterations)}})},
+            {"max_iterations", integer(c.max_iterations)},
+            {"tilt_compensation",
+             [&c] {
+               return std::make_unique<EnumSlot<bool>>(
+                   c.tilt_compensation, std::vector<std::pair<std::string, bool>>{{"true", true}, {"false", false}});
+             }}})},
       {"observer",
-       map({{"eigenvalues", [&s] { return std::make_unique<EigenvalueListSlot>(s.observer.eigenvalues); }}})},
+       map({{"eigenvalues", [&s] { return std::make_unique<EigenvalueListSlot>(s.observer.eigenvalues); }},
+            {"design",
+             [&s] {
+               return std::make_unique<EnumSlot<ObserverDesignMethod>>(
+                   s.observer.design, std::vector<std::pair<std::string, ObserverDesignMethod>>{
+                                          {"place", ObserverDesignMethod::kPlace},
+                                          {"decoupled", ObserverDesignMethod::kDecoupled}});
+             }}})},
   });
 }
 

@@ -83,6 +83,7 @@ std::string to_yaml(const Scenario& s) {
   y += "  soft_penalty: " + num(c.soft_penalty) + "\n";
   y += "  stage2_switch_margin: " + num(c.stage2_switch_margin) + "\n";
   y += "  max_iterations: " + std::to_string(c.max_iterations) + "\n";
+  y += std::string("  tilt_compensation: ") + (c.tilt_compensation ? "true" : "false") + "\n";
   y += "observer:\n  eigenvalues: [";
   for (std::size_t i = 0; i < s.observer.eigenvalues.size(); ++i) {
     const std::complex<double> z = s.observer.eigenvalues[i];
@@ -90,6 +91,7 @@ std::string to_yaml(const Scenario& s) {
     y += z.imag() == 0.0 ? num(z.real()) : std::string("[") + num(z.real()) + ", " + num(z.imag()) + "]";
   }
   y += "]\n";
+  y += std::string("  design: ") + (s.observer.design == ObserverDesignMethod::kPlace ? "place" : "decoupled") + "\n";
   return y;
 }
 
@@ -114,7 +116,8 @@ bool operator==(const Scenario& a, const Scenario& b) {
            x.stage2_terminal_level == y.stage2_terminal_level && same_weights(x.weights, y.weights) &&
            x.max_tilt == y.max_tilt && x.obstacle_margin == y.obstacle_margin &&
            x.random_tilt == y.random_tilt && x.soft_penalty == y.soft_penalty &&
-           x.stage2_switch_margin == y.stage2_switch_margin && x.max_iterations == y.max_iterations;
+           x.stage2_switch_margin == y.stage2_switch_margin && x.max_iterations == y.max_iterations &&
+           x.tilt_compensation == y.tilt_compensation;
   };
   return a.name == b.name && a.seed == b.seed && a.duration == b.duration && a.gravity == b.gravity &&
          same_vehicle(a.vehicle, b.vehicle) && a.start_position == b.start_position &&
@@ -122,7 +125,7 @@ bool operator==(const Scenario& a, const Scenario& b) {
          same_obstacles(a.obstacles, b.obstacles) && a.wind_acceleration == b.wind_acceleration &&
          a.noise_position_std == b.noise_position_std && a.noise_other_std == b.noise_other_std &&
          a.plant_substeps == b.plant_substeps && same_controller(a.controller, b.controller) &&
-         a.observer.eigenvalues == b.observer.eigenvalues;
+         a.observer.eigenvalues == b.observer.eigenvalues && a.observer.design == b.observer.design;
 }
 
 }  // namespace quadmpc

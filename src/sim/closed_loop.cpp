@@ -18,6 +18,8 @@ namespace {
 
 constexpr std::uint64_t kNoiseStream = 1;
 constexpr std::uint64_t kTiltStream = 2;
+/// Convergence threshold of the wind estimate when the wind is zero (10 % of nothing) [m/s^2].
+constexpr double kDisturbanceFloor = 0.01;
 
 const char* const kStateNames[kPlantStates] = {"x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi", "p", "q", "r"};
 const char* const kModelNames[kStates] = {"x", "y", "z", "vx", "vy", "vz", "phi", "theta", "phidot", "thetadot"};
@@ -157,7 +159,7 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
 
   for (int k = 0; k < steps; ++k) {
     LogRow row;
-    row.t = k * dt;
+    row.t = std::round(k * dt * 1e9) / 1e9;  // [s], printed without binary noise (0.3, not 0.30000000000000004)
     row.x_true = x;
     row.d_true = s.wind_acceleration;
 
@@ -231,7 +233,14 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
     row.soft_violation = out.max_soft_violation;
     InputVector u = out.u;
     if (!u.allFinite()) u.setZero();  // the controller guarantees finiteness; never trust blindly
-    row.F = u + InputVector::Constant(hover);
+    // Rotor forces = hover + deviation, within [0, m g / 2] (the MPC's bounds; tilt compensation
+    // can push past them, and a rotor cannot).
+    double hover_k = hover;
+    if (cfg.tilt_compensation) {
+      const double c = std::cos(x_hat(state_index::kPhi)) * std::cos(x_hat(state_index::kTheta));
+      hover_k = hover / std::max(c, 0.5);
+    }
+    row.F = (u + InputVector::Constant(hover_k)).cwiseMax(0.0).cwiseMin(2.0 * hover);
 
     // Bookkeeping.
     const Eigen::Vector2d p_true = x.head<2>();
@@ -255,7 +264,7 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
     est_sq += e.squaredNorm();
     pos_sq += e.head<3>().squaredNorm();
     const double d_err = (d_hat - s.wind_acceleration).norm();
-    if (d_err <= 0.1 * wind_norm) {
+    if (d_err <= std::max(0.1 * wind_norm, kDisturbanceFloor)) {
       if (!sum.disturbance_converged_time) sum.disturbance_converged_time = row.t;
     } else {
       sum.disturbance_converged_time.reset();

@@ -44,7 +44,7 @@ ControllerDesign design_controller(const Scenario& s, const KeyLocations& where)
   if (!d.dare.ok)
     throw where.error("controller.weights", "no stabilising Riccati solution for these weights (" + d.dare.error + ")");
 
-  d.observer = observer::design_observer(d.discrete, s.observer.eigenvalues);
+  d.observer = observer::design_observer(d.discrete, s.observer.eigenvalues, s.observer.design);
   if (!d.observer.ok)
     throw where.error("observer.eigenvalues", "pole placement failed (" + d.observer.error + ")");
 

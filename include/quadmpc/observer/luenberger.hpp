@@ -14,6 +14,7 @@
 
 #include "quadmpc/common/types.hpp"
 #include "quadmpc/model/linear_model.hpp"
+#include "quadmpc/scenario/scenario.hpp"
 
 namespace quadmpc::observer {
 
@@ -27,7 +28,18 @@ struct AugmentedModel {
 };
 AugmentedModel augment(const model::DiscreteModel& m);
 
-/// Gain design by pole placement of A_aug - L C_aug (SLICOT SB01BD on the dual system).
+/// Gain design by pole placement of A_aug - L C_aug at the requested eigenvalues.
+///  - kPlace: SLICOT SB01BD on the dual system (a general multi-output placement; like the
+///    paper's `place`, it picks one of the many gains with this spectrum).
+///  - kDecoupled: the gain with per-axis structure L = [A - Lambda; 0 G 0]: the 7 position and
+///    attitude errors decay with their own eigenvalue (diagonal Lambda), and each axis' velocity
+///    and wind errors form a 2x2 block [[lambda_v, b], [-g, 1]] (b = B_d's velocity entry) whose
+///    trace and determinant give two eigenvalues. The wind estimate is then corrected from the
+///    velocity innovation alone, so the position noise (0.05 m in the paper, against 0.001 on
+///    velocities) does not reach it. The three blocks take the six eigenvalues of largest
+///    modulus (complex pairs first; real values paired 1st-3rd, 2nd-4th, 5th-6th so repeated
+///    values give x and y the same dynamics); the other seven, which must be real, go to
+///    x, y, z, phi, theta, phidot, thetadot in the order given.
 struct ObserverDesign {
   ObserverGainMatrix L = ObserverGainMatrix::Zero();
   std::vector<std::complex<double>> achieved;  ///< eigenvalues of A_aug - L C_aug
@@ -38,7 +50,8 @@ struct ObserverDesign {
   std::string error;
 };
 ObserverDesign design_observer(const model::DiscreteModel& m,
-                               const std::vector<std::complex<double>>& eigenvalues);
+                               const std::vector<std::complex<double>>& eigenvalues,
+                               ObserverDesignMethod method = ObserverDesignMethod::kPlace);
 
 class LuenbergerObserver {
  public:

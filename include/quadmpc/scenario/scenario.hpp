@@ -54,9 +54,19 @@ struct ControllerConfig {
   double soft_penalty = 1000.0;      ///< exact L1 penalty on halfplane violation [1/m]
   double stage2_switch_margin = 0.05;  ///< goal must be inside the region by this much [m]
   int max_iterations = 100;          ///< solver iteration limit per step
+  /// Divide the hover thrust by cos(phi_hat) cos(theta_hat) so a tilted vehicle still carries its
+  /// weight as the linear model assumes (off in the paper; see README "Model").
+  bool tilt_compensation = false;
+};
+
+/// How the observer gain is chosen among those that place the eigenvalues.
+enum class ObserverDesignMethod {
+  kPlace,      ///< SLICOT SB01BD multi-input placement on the dual (the paper's `place`)
+  kDecoupled,  ///< per-axis structure: the wind estimate corrects from velocity innovations only
 };
 
 struct ObserverConfig {
+  ObserverDesignMethod design = ObserverDesignMethod::kPlace;
   /// 13 desired eigenvalues of A_aug - L C_aug (paper's values); complex ones in conjugate pairs.
   std::vector<std::complex<double>> eigenvalues{-0.1, -0.1, -0.1, -0.03, -0.03, -0.03, 0.3,
                                                 0.3,  0.6,  0.6,  -0.05, -0.05, -0.05};
