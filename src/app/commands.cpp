@@ -178,18 +178,10 @@ std::filesystem::path fresh_output_dir(const std::string& scenario_name) {
   return p;
 }
 
-std::string log_csv(const sim::RunResult& r) {
-  std::string out;
-  out.reserve(r.log.size() * 1200 + 2000);
-  sim::append_csv_header(out);
-  for (const auto& row : r.log) sim::append_csv_row(out, row);
-  return out;
-}
-
 void write_run(const std::filesystem::path& dir, const Scenario& s, const sim::RunResult& r) {
   std::filesystem::create_directories(dir);
   io::write_file_atomic(dir / "scenario.resolved.yaml", to_yaml(s));
-  io::write_file_atomic(dir / "log.csv", log_csv(r));
+  io::write_file_atomic(dir / "log.csv", sim::log_csv(r));
   io::write_file_atomic(dir / "summary.json", summary_json(r.summary).dump(2) + "\n");
 }
 

@@ -97,6 +97,14 @@ void append_csv_row(std::string& out, const LogRow& r) {
   out += '\n';
 }
 
+std::string log_csv(const RunResult& r) {
+  std::string out;
+  out.reserve(r.log.size() * 1200 + 2000);
+  append_csv_header(out);
+  for (const auto& row : r.log) append_csv_row(out, row);
+  return out;
+}
+
 RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, const StepCallback& on_step) {
   const auto wall_start = std::chrono::steady_clock::now();
   const auto& cfg = s.controller;

@@ -37,7 +37,4 @@ std::filesystem::path fresh_output_dir(const std::string& scenario_name);
 /// atomically.
 void write_run(const std::filesystem::path& dir, const Scenario& s, const sim::RunResult& r);
 
-/// log.csv text for r.
-std::string log_csv(const sim::RunResult& r);
-
 }  // namespace quadmpc::app

@@ -70,7 +70,7 @@ struct Summary {
   int steps = 0;
   std::optional<double> stage2_start_time;  ///< [s]
   double disturbance_estimate_error = 0.0;  ///< final |dhat - d| [m/s^2]
-  std::optional<double> disturbance_converged_time;  ///< first t after which |dhat-d| <= 10% |d|
+  std::optional<double> disturbance_converged_time;  ///< first t after which |dhat - d| stays <= max(10 % |d|, 0.01 m/s^2) [s]
   double state_estimate_rmse = 0.0;     ///< RMS over steps of |x_hat - x| (10 model states)
   double position_estimate_rmse = 0.0;  ///< [m]
   double terminal_c_max = 0.0;          ///< at the stage-2 switch (frozen constraints)
@@ -81,6 +81,9 @@ struct RunResult {
   std::vector<LogRow> log;
   Summary summary;
 };
+
+/// log.csv text of a run (header and one row per step).
+std::string log_csv(const RunResult& r);
 
 /// Optional observer of each step (progress, recording QPs for tests and benchmarks).
 using StepCallback = std::function<void(const LogRow&, const mpc::MpcController&)>;
