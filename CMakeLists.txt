@@ -94,4 +94,7 @@ if(QUADMPC_BUILD_TESTS)
   quadmpc_test(mpc DEPS quadmpc_mpc)
   quadmpc_test(sim DEPS quadmpc_sim)
   quadmpc_test(cli DEPS quadmpc_app)
+  if(TARGET test_cli AND TARGET quadmpc)
+    add_dependencies(test_cli quadmpc)  # these tests run the binary
+  endif()
 endif()

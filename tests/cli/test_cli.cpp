@@ -1,0 +1,149 @@
+// The command line as a user runs it: exit status, one error line, nothing half-written.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+fs::path work_dir() { return fs::temp_directory_path() / ("quadmpc_cli_" + std::to_string(::getpid())); }
+
+Result run(const std::string& args) {
+  fs::create_directories(work_dir());
+  const std::string out = (work_dir() / "stdout").string(), err = (work_dir() / "stderr").string();
+  const std::string cmd = std::string(QUADMPC_BINARY) + " " + args + " >" + out + " 2>" + err + " </dev/null";
+  const int raw = std::system(cmd.c_str());
+  Result r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::ifstream o(out), e(err);
+  r.out.assign(std::istreambuf_iterator<char>(o), {});
+  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  return r;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path p = work_dir() / name;
+  fs::remove_all(p);
+  return p;
+}
+
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+std::string scenario(const std::string& name) { return std::string(QUADMPC_SOURCE_DIR) + "/scenarios/" + name; }
+
+/// log.csv rows with the wall-clock column blanked.
+std::string without_wall_clock(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line, all;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) header.push_back(c);
+  const auto col = std::find(header.begin(), header.end(), "solve_time_ms") - header.begin();
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    int i = 0;
+    for (std::string c; std::getline(ls, c, ','); ++i) all += (i == col ? std::string("-") : c) + ",";
+    all += "\n";
+  }
+  return all;
+}
+
+}  // namespace
+
+TEST(Cli, HelpExplainsEverySubcommand) {
+  for (const std::string cmd : {"", "run ", "analyze "}) {
+    const Result r = run(cmd + "--help");
+    EXPECT_EQ(r.status, 0) << cmd;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd;
+  }
+  EXPECT_NE(run("run --help").out.find("--set"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(run("").status, 2);
+  EXPECT_EQ(run("analyze --no-such-flag").status, 2);
+  const Result r = run("run --set");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(lines(r.err), 1);
+}
+
+TEST(Cli, BadScenarioGivesOneLineWithPositionAndNoOutput) {
+  fs::create_directories(work_dir());
+  const fs::path file = work_dir() / "bad.yaml";
+  std::ofstream(file) << "name: x\ncontroller:\n  stage1:\n    horizn: 3\n";
+  const fs::path out = fresh_dir("bad_out");
+  const Result r = run("run " + file.string() + " --out " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, file.string() +
+                       ":4:5: controller.stage1.horizn: unknown key (expected one of horizon; did you mean "
+                       "'horizon'?)\n");
+  EXPECT_FALSE(fs::exists(out));
+  // The design check too: a terminal level above c_max, located at its --set argument.
+  const Result c = run("analyze --set controller.stage2.terminal_level=5");
+  EXPECT_EQ(c.status, 2);
+  EXPECT_EQ(lines(c.err), 1);
+  EXPECT_EQ(c.err.rfind("--set:1:34: controller.stage2.terminal_level: terminal level above", 0), 0u) << c.err;
+  const Result m = run("run /nonexistent/scenario.yaml");
+  EXPECT_EQ(m.status, 2);
+  EXPECT_EQ(lines(m.err), 1);
+}
+
+TEST(Cli, AnalyzeJsonHasTheDesign) {
+  const Result r = run("analyze --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"Ac", "Bc", "A", "B", "Bd", "Q", "R", "P", "K", "controllability_rank", "hautus_rank",
+                          "observer_gain", "observer_eigenvalues", "terminal_set", "discretization", "dt", "vehicle"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["controllability_rank"], 10);
+  EXPECT_EQ(j["hautus_rank"], 13);
+  EXPECT_EQ(j["A"].size(), 10u);
+  EXPECT_EQ(j["B"][0].size(), 4u);
+  EXPECT_EQ(j["observer_gain"].size(), 13u);
+  EXPECT_EQ(j["observer_eigenvalues"].size(), 13u);
+  EXPECT_EQ(j["discretization"], "zoh");
+  EXPECT_GE(j["terminal_set"]["c_max"].get<double>(), j["terminal_set"]["c"].get<double>());
+  EXPECT_FALSE(j["terminal_set"]["binding"].get<std::string>().empty());
+  const Result e = run("analyze --json --set controller.discretization=euler");
+  ASSERT_EQ(e.status, 0);
+  EXPECT_EQ(nlohmann::json::parse(e.out)["discretization"], "euler");
+}
+
+TEST(Cli, RunWritesTheThreeFilesAndTheResolvedScenarioReproducesIt) {
+  const fs::path out = fresh_dir("run1");
+  const Result r = run("run " + scenario("paper.yaml") + " --set duration=3 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("paper_forest"), std::string::npos);
+  for (const char* f : {"log.csv", "summary.json", "scenario.resolved.yaml"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  for (const auto& e : fs::directory_iterator(out))  // no temporary file left behind
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  std::ifstream sj(out / "summary.json");
+  const auto summary = nlohmann::json::parse(sj);
+  for (const char* key : {"reached_goal", "time_to_goal", "final_position_error", "min_clearance", "collisions",
+                          "max_tilt", "max_yaw", "solver_failures", "fallbacks", "solve_time_ms", "wall_time_s",
+                          "steps", "stage2_start_time", "disturbance_estimate_error", "state_estimate_rmse", "name",
+                          "seed"})
+    EXPECT_TRUE(summary.contains(key)) << key;
+  EXPECT_EQ(summary["steps"], 30);
+  const fs::path again = fresh_dir("run2");
+  ASSERT_EQ(run("run " + (out / "scenario.resolved.yaml").string() + " --quiet --out " + again.string()).status, 0);
+  EXPECT_EQ(without_wall_clock(out / "log.csv"), without_wall_clock(again / "log.csv"));
+}
