@@ -97,4 +97,8 @@ if(QUADMPC_BUILD_TESTS)
   if(TARGET test_cli AND TARGET quadmpc)
     add_dependencies(test_cli quadmpc)  # these tests run the binary
   endif()
+  quadmpc_test(batch DEPS quadmpc_app)
+  if(TARGET test_batch AND TARGET quadmpc)
+    add_dependencies(test_batch quadmpc)  # sweeps, merges, compares and recipes run the binary
+  endif()
 endif()

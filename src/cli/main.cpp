@@ -2,14 +2,24 @@
 // usage, 1 internal failure.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include <sched.h>
+#include <unistd.h>
+
 #include "quadmpc/app/commands.hpp"
+#include "quadmpc/app/compare.hpp"
+#include "quadmpc/app/sweep.hpp"
 #include "quadmpc/common/error.hpp"
+#include "quadmpc/io/files.hpp"
 #include "quadmpc/sim/closed_loop.hpp"
 #include "quadmpc/sim/controller_design.hpp"
 
@@ -54,6 +64,180 @@ int run_run(const CommonOptions& o, const std::string& out, bool quiet) {
   return kExitOk;
 }
 
+int available_cores() {
+  cpu_set_t set;
+  if (::sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1, static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN)));
+}
+
+std::string clock_text(double seconds) {
+  const long s = static_cast<long>(seconds + 0.5);
+  char buf[32];
+  if (s >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+  else std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
+  return buf;
+}
+
+std::string number_text(const nlohmann::json& v, int precision = 4) {
+  if (v.is_null()) return "-";
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_number_integer() || v.is_number_unsigned()) return v.dump();
+  if (v.is_number()) {
+    std::ostringstream o;
+    o.precision(precision);
+    o << v.get<double>();
+    return o.str();
+  }
+  return v.dump();
+}
+
+/// The compact per-run table printed at the end of a sweep.
+std::string sweep_table(const quadmpc::app::SweepPlan& plan, const quadmpc::app::SweepResult& r) {
+  std::vector<std::string> head{"index", "run_id"};
+  for (const auto& a : plan.axes) head.push_back(a.key);
+  for (const char* c : {"seed", "status", "reached", "t_goal_s", "steps_to_goal", "solver_failures", "fallbacks", "wall_s"})
+    head.push_back(c);
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& row : r.rows) {
+    std::vector<std::string> cells{std::to_string(row.index), row.id};
+    for (const auto& v : row.axis_values) cells.push_back(v);
+    cells.push_back(std::to_string(row.seed));
+    cells.push_back(row.ok ? "ok" : "error");
+    if (row.ok) {
+      for (const char* k : {"reached_goal", "time_to_goal", "steps_to_goal", "solver_failures", "fallbacks", "wall_time_s"})
+        cells.push_back(number_text(row.summary.value(k, nlohmann::json(nullptr))));
+    } else {
+      cells.push_back(row.error);
+    }
+    rows.push_back(std::move(cells));
+  }
+  std::vector<std::size_t> width(head.size());
+  for (std::size_t j = 0; j < head.size(); ++j) width[j] = head[j].size();
+  for (const auto& cells : rows) {
+    const std::size_t aligned = cells.size() == head.size() ? cells.size() : cells.size() - 1;  // an error spans
+    for (std::size_t j = 0; j < aligned; ++j) width[j] = std::max(width[j], cells[j].size());
+  }
+  std::ostringstream o;
+  auto line = [&](const std::vector<std::string>& cells) {
+    std::string l;
+    for (std::size_t j = 0; j < cells.size(); ++j) {
+      l += cells[j];
+      if (j + 1 < cells.size()) l += std::string(width[j] - std::min(width[j], cells[j].size()) + 2, ' ');
+    }
+    o << l << "\n";
+  };
+  line(head);
+  for (const auto& cells : rows) line(cells);
+  return o.str();
+}
+
+struct SweepCliOptions {
+  CommonOptions common;
+  std::string seeds, shard, out;
+  int jobs = 0;
+  bool quiet = false, retry_failed = false;
+};
+
+int run_sweep(const SweepCliOptions& o) {
+  quadmpc::app::SweepRequest request;
+  request.scenario_path = o.common.scenario;
+  request.sets = o.common.sets;
+  if (!o.seeds.empty()) request.seeds = quadmpc::app::parse_seed_range(o.seeds);
+  if (!o.shard.empty()) request.shard = quadmpc::app::parse_shard(o.shard);
+  const auto plan = quadmpc::app::plan_sweep(request);
+  quadmpc::app::SweepOptions options;
+  options.out = o.out.empty() ? plan.default_out() : std::filesystem::path(o.out);
+  options.jobs = o.jobs > 0 ? o.jobs : available_cores();
+  options.retry_failed = o.retry_failed;
+  const bool progress_line = !o.quiet && ::isatty(STDOUT_FILENO);
+  auto on_progress = [&](const quadmpc::app::SweepProgress& p) {
+    std::string l = "sweep: " + std::to_string(p.done) + "/" + std::to_string(p.total) + " runs, " +
+                    std::to_string(p.failed) + " failed, " + std::to_string(p.running) + " running, " +
+                    clock_text(p.elapsed_s) + " elapsed";
+    if (p.remaining_s) l += ", ~" + clock_text(*p.remaining_s) + " left";
+    std::cout << "\r" << l << "\033[K" << std::flush;
+  };
+  std::function<void(const quadmpc::app::SweepProgress&)> callback;
+  if (progress_line) callback = on_progress;
+  const auto result = quadmpc::app::run_sweep(plan, options, callback);
+  if (progress_line) std::cout << "\r\033[K";
+  int failed = 0, resumed = 0;
+  for (const auto& r : result.rows) {
+    failed += !r.ok;
+    resumed += r.resumed;
+  }
+  std::cout << sweep_table(plan, result);
+  std::cout << "wrote " << result.csv.string() << ": " << result.rows.size() << " runs";
+  if (plan.shard.n > 1) std::cout << " (shard " << plan.shard.k << "/" << plan.shard.n << " of " << plan.runs.size() << ")";
+  std::cout << ", " << result.rows.size() - failed << " ok, " << failed << " failed; " << result.executed
+            << " run now, " << resumed << " found from before\n";
+  return kExitOk;
+}
+
+int run_merge(const std::vector<std::string>& dirs, const std::string& out) {
+  std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
+  const std::filesystem::path target = out.empty() ? quadmpc::app::fresh_output_dir("sweep-merged") : std::filesystem::path(out);
+  const auto r = quadmpc::app::merge_sweeps(paths, target);
+  std::cout << "merged " << r.shards << " shards: " << r.rows << " runs, " << r.failed << " failed; wrote "
+            << r.csv.string() << "\n";
+  return kExitOk;
+}
+
+struct CompareCliOptions {
+  std::string run, reference;
+  double rtol = 1e-6, atol = 1e-9;
+  std::vector<std::string> tols;
+};
+
+int run_compare(const CompareCliOptions& o) {
+  quadmpc::app::CompareOptions options;
+  options.tolerance = {o.rtol, o.atol};
+  if (!(o.rtol >= 0) || !(o.atol >= 0))
+    throw quadmpc::InputError("--rtol/--atol", 0, 0, "", "tolerances must be >= 0");
+  for (const auto& t : o.tols) options.per_column.insert(quadmpc::app::parse_column_tolerance(t));
+  const auto r = quadmpc::app::compare_runs(o.run, o.reference, options);
+  const std::string tol = "rtol=" + quadmpc::io::format_double(o.rtol) + ", atol=" + quadmpc::io::format_double(o.atol) +
+                          (options.per_column.empty() ? "" : " (" + std::to_string(options.per_column.size()) + " per-column)");
+  if (r.scenario_difference_line)
+    std::cout << "note: scenario.resolved.yaml differs from the reference's from line " << *r.scenario_difference_line
+              << "\n";
+  if (r.first) {
+    const auto& d = *r.first;
+    std::cout << "first divergence: " << (d.t.empty() ? "" : "t=" + d.t + ", ") << "row " << d.row << ", column "
+              << d.column << ": run=" << d.run << ", reference=" << d.reference;
+    if (d.difference == d.difference)
+      std::cout << " (|difference| " << quadmpc::io::format_double(d.difference) << " > allowed "
+                << quadmpc::io::format_double(d.allowed) << ")";
+    std::cout << "\n";
+  }
+  for (std::size_t i = 0; i < r.summary_differences.size() && i < 5; ++i)
+    std::cout << "summary.json: " << r.summary_differences[i] << "\n";
+  std::string excluded;
+  for (const auto& c : r.excluded) excluded += (excluded.empty() ? "" : ", ") + c;
+  if (r.match()) {
+    std::cout << "match: " << r.rows << " rows x " << r.columns << " columns within " << tol
+              << (excluded.empty() ? "" : "; wall clock excluded: " + excluded) << "\n";
+    return kExitOk;
+  }
+  std::cout << "MISMATCH:";
+  std::string sep = " ";
+  if (r.mismatched_cells > 0) {
+    std::string cols;
+    for (std::size_t i = 0; i < r.mismatched_columns.size() && i < 5; ++i) cols += (i ? ", " : "") + r.mismatched_columns[i];
+    if (r.mismatched_columns.size() > 5) cols += ", ...";
+    std::cout << sep << r.mismatched_cells << " cells in " << r.mismatched_columns.size() << " columns (" << cols
+              << ") outside " << tol;
+    sep = "; ";
+  }
+  if (r.run_rows != r.reference_rows) {
+    std::cout << sep << "the run has " << r.run_rows << " rows, the reference " << r.reference_rows;
+    sep = "; ";
+  }
+  if (!r.summary_differences.empty()) std::cout << sep << r.summary_differences.size() << " summary.json values differ";
+  std::cout << "\n";
+  return kExitInternal;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -82,6 +266,46 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "output folder (default: a fresh folder named after the scenario)");
   run->add_flag("--quiet", quiet, "print nothing on success");
 
+  SweepCliOptions sweep_opts;
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "Run the cartesian product of --set value lists (key=v1,v2,...; commas inside [] or {} "
+               "do not split), times --seeds, each run as `quadmpc run` in a child process, --jobs at a "
+               "time. Writes DIR/runs/<run_id>/ per run and DIR/sweep.csv (index order: first axis "
+               "slowest, seed fastest). Started again with the same command, it resumes: finished and "
+               "failed runs are kept, only missing ones run. A failed run gets an error row and never "
+               "stops the others. Exit 0 when every run has a row, failed or not.");
+  add_common(sweep, sweep_opts.common);
+  sweep->add_option("--seeds", sweep_opts.seeds, "seeds A..B (inclusive) or A, innermost in the product");
+  sweep->add_option("--jobs", sweep_opts.jobs, "child processes at once (default: the available cores)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_option("--out", sweep_opts.out,
+                    "output folder (default: ./<scenario name>-sweep-<hash of the sweep>, the same for the "
+                    "same command)");
+  sweep->add_option("--shard", sweep_opts.shard, "run only shard K of N (1-based): the runs with index % N == K-1");
+  sweep->add_flag("--quiet", sweep_opts.quiet, "no progress line, even on a terminal (the final table is printed)");
+  sweep->add_flag("--retry-failed", sweep_opts.retry_failed, "run the failed runs of a previous invocation again");
+
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  CLI::App* merge = app.add_subcommand(
+      "merge", "Join the output folders of the shards 1..N of one sweep into one sweep.csv, the same "
+               "rows in the same order as the unsharded sweep gives.");
+  merge->add_option("DIR", merge_dirs, "the shards' output folders")->required();
+  merge->add_option("--out", merge_out, "output folder (default: a fresh ./sweep-merged)");
+
+  CompareCliOptions compare_opts;
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Compare a run's log.csv (and summary.json) with a reference run's, column by column: "
+                 "numbers match when |run - reference| <= atol + rtol |reference|, text exactly; the "
+                 "wall-clock column solve_time_ms is left out. Exit 0 match, 1 mismatch (values or row "
+                 "count), 2 unusable input (missing file, different columns).");
+  compare->add_option("RUN_DIR", compare_opts.run, "run folder (or its log.csv)")->required();
+  compare->add_option("REFERENCE_DIR", compare_opts.reference, "reference folder (or its log.csv)")->required();
+  compare->add_option("--rtol", compare_opts.rtol, "relative tolerance (default 1e-6)");
+  compare->add_option("--atol", compare_opts.atol, "absolute tolerance (default 1e-9)");
+  compare->add_option("--tol", compare_opts.tols, "one column's tolerance, column=rtol:atol (repeatable)")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -98,6 +322,9 @@ int main(int argc, char** argv) {
   try {
     if (analyze->parsed()) return run_analyze(analyze_opts, json);
     if (run->parsed()) return run_run(run_opts, out_dir, quiet);
+    if (sweep->parsed()) return run_sweep(sweep_opts);
+    if (merge->parsed()) return run_merge(merge_dirs, merge_out);
+    if (compare->parsed()) return run_compare(compare_opts);
   } catch (const quadmpc::InputError& e) {
     std::cerr << e.what() << "\n";
     return kExitInput;

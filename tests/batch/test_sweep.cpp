@@ -1,0 +1,288 @@
+// quadmpc sweep and merge: deterministic tables at any --jobs, resume after SIGKILL, shards,
+// failing runs. Each sweep is tiny (1 s of flight, 2 to 6 runs) so the suite stays fast.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <map>
+#include <random>
+#include <thread>
+
+#include <sys/stat.h>
+
+#include "batch/batch_test_util.hpp"
+#include "quadmpc/app/sweep.hpp"
+#include "quadmpc/common/error.hpp"
+
+using namespace batch_test;
+
+namespace {
+
+// 2 horizons x 2 seeds = 4 runs of 1 s.
+const std::string kSweep = "--set duration=1 --set controller.stage1.horizon=5,10 --seeds 1..2";
+
+std::vector<std::string> finished_runs(const fs::path& dir) {
+  std::vector<std::string> ids;
+  if (!fs::exists(dir / "runs")) return ids;
+  for (const auto& e : fs::directory_iterator(dir / "runs"))
+    if (e.is_directory() && !e.path().filename().string().starts_with(".")) ids.push_back(e.path().filename());
+  return ids;
+}
+
+bool has_tmp(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir / "runs"))
+    if (e.path().filename().string().starts_with(".tmp-")) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST(SweepPlan, SplitsCommasOutsideBracketsAndQuotes) {
+  using quadmpc::app::split_set_values;
+  EXPECT_EQ(split_set_values("5,10,15"), (std::vector<std::string>{"5", "10", "15"}));
+  EXPECT_EQ(split_set_values("[1,2,3]"), (std::vector<std::string>{"[1,2,3]"}));
+  EXPECT_EQ(split_set_values("[1,2,3],[4,5,6]"), (std::vector<std::string>{"[1,2,3]", "[4,5,6]"}));
+  EXPECT_EQ(split_set_values("{input: 0.1, angle: 2},{input: 1}"),
+            (std::vector<std::string>{"{input: 0.1, angle: 2}", "{input: 1}"}));
+  EXPECT_EQ(split_set_values("\"a, b\",'c,d'"), (std::vector<std::string>{"\"a, b\"", "'c,d'"}));
+  EXPECT_EQ(split_set_values("[{center: [5, 1], radius: 0.5}]").size(), 1u);
+}
+
+TEST(SweepPlan, Fnv1a64KnownValues) {
+  using quadmpc::app::fnv1a64;
+  EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ull);
+  EXPECT_EQ(fnv1a64("a"), 0xaf63dc4c8601ec8cull);
+  EXPECT_EQ(fnv1a64("foobar"), 0x85944171f73967e8ull);
+  EXPECT_EQ(quadmpc::app::hex64(0xaf63dc4c8601ec8cull), "af63dc4c8601ec8c");
+}
+
+TEST(SweepPlan, ProductOrderFirstAxisSlowestSeedsInnermost) {
+  quadmpc::app::SweepRequest req;
+  req.sets = {"duration=1", "controller.stage1.horizon=5,10", "goal.position=[10,0,1],[9,0,1.5]"};
+  req.seeds = quadmpc::app::SeedRange{3, 4};
+  const auto plan = quadmpc::app::plan_sweep(req);
+  ASSERT_EQ(plan.runs.size(), 8u);
+  ASSERT_EQ(plan.axes.size(), 2u);
+  EXPECT_EQ(plan.fixed, std::vector<std::string>{"duration=1"});
+  const std::vector<std::vector<std::string>> values{{"5", "[10,0,1]"}, {"5", "[10,0,1]"}, {"5", "[9,0,1.5]"},
+                                                     {"5", "[9,0,1.5]"}, {"10", "[10,0,1]"}, {"10", "[10,0,1]"},
+                                                     {"10", "[9,0,1.5]"}, {"10", "[9,0,1.5]"}};
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_EQ(plan.runs[i].index, i);
+    EXPECT_EQ(plan.runs[i].axis_values, values[i]) << i;
+    EXPECT_EQ(plan.runs[i].seed, 3u + i % 2) << i;
+    EXPECT_EQ(plan.runs[i].id.size(), 16u);
+    EXPECT_EQ(plan.runs[i].id, quadmpc::app::hex64(quadmpc::app::fnv1a64(plan.runs[i].resolved_yaml)));
+  }
+  // The same request plans the same ids; shards partition the indices.
+  EXPECT_EQ(quadmpc::app::plan_sweep(req).runs[5].id, plan.runs[5].id);
+  req.shard = {2, 3};
+  const auto shard = quadmpc::app::plan_sweep(req);
+  EXPECT_TRUE(shard.in_shard(1) && shard.in_shard(4) && shard.in_shard(7));
+  EXPECT_FALSE(shard.in_shard(0) || shard.in_shard(2) || shard.in_shard(3));
+}
+
+TEST(SweepPlan, BadRequestsAreInputErrors) {
+  using quadmpc::app::plan_sweep;
+  quadmpc::app::SweepRequest req;
+  req.sets = {"seed=1,2"};
+  EXPECT_THROW(plan_sweep(req), quadmpc::InputError);
+  req.sets = {"controller.stage1.horizon=5,5"};  // two runs, one scenario
+  EXPECT_THROW(plan_sweep(req), quadmpc::InputError);
+  req.sets = {"controller.stage1.horizon=5,,10"};
+  EXPECT_THROW(plan_sweep(req), quadmpc::InputError);
+  req.sets = {"vehicle.mass=-1"};  // the base scenario itself is invalid
+  EXPECT_THROW(plan_sweep(req), quadmpc::InputError);
+  EXPECT_THROW(quadmpc::app::parse_shard("3/2"), quadmpc::InputError);
+  EXPECT_THROW(quadmpc::app::parse_shard("0/2"), quadmpc::InputError);
+  EXPECT_THROW(quadmpc::app::parse_seed_range("5..2"), quadmpc::InputError);
+  EXPECT_EQ(quadmpc::app::parse_seed_range("7").last, 7u);
+}
+
+TEST(Sweep, SameTableInTheSameOrderAtOneAndTwoJobs) {
+  const fs::path one = fresh_dir("jobs1"), two = fresh_dir("jobs2");
+  const Result a = cli("sweep " + kSweep + " --jobs 1 --out " + one.string());
+  ASSERT_EQ(a.status, 0) << a.err;
+  const Result b = cli("sweep " + kSweep + " --jobs 2 --out " + two.string());
+  ASSERT_EQ(b.status, 0) << b.err;
+  EXPECT_EQ(without_wall_clock(one / "sweep.csv"), without_wall_clock(two / "sweep.csv"));
+  EXPECT_NE(a.out.find("sweep.csv"), std::string::npos);
+  EXPECT_EQ(a.err, "");
+
+  const auto t = rows(one / "sweep.csv");
+  ASSERT_EQ(t.size(), 5u);
+  const std::vector<std::string> expected_head{"run_id", "index", "controller.stage1.horizon", "seed", "status", "error",
+      "reached_goal", "time_to_goal", "steps_to_goal", "final_position_error", "steady_state_error", "min_clearance",
+      "collisions", "max_tilt", "max_yaw", "solver_failures", "fallbacks", "solve_time_mean_ms", "solve_time_p50_ms",
+      "solve_time_p95_ms", "solve_time_max_ms", "wall_time_s", "steps", "stage2_start_time",
+      "disturbance_estimate_error", "state_estimate_rmse"};
+  EXPECT_EQ(t[0], expected_head);
+  const std::vector<std::pair<std::string, std::string>> order{{"5", "1"}, {"5", "2"}, {"10", "1"}, {"10", "2"}};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(t[i + 1][1], std::to_string(i));
+    EXPECT_EQ(t[i + 1][2], order[i].first);
+    EXPECT_EQ(t[i + 1][3], order[i].second);
+    EXPECT_EQ(t[i + 1][4], "ok");
+    EXPECT_EQ(t[i + 1][column(t[0], "steps")], "10");
+    // The run folder holds the three files, and its resolved scenario hashes to its id.
+    const fs::path run = one / "runs" / t[i + 1][0];
+    for (const char* f : {"log.csv", "summary.json", "scenario.resolved.yaml"}) EXPECT_TRUE(fs::exists(run / f)) << f;
+    EXPECT_EQ(quadmpc::app::hex64(quadmpc::app::fnv1a64(slurp(run / "scenario.resolved.yaml"))), t[i + 1][0]);
+  }
+  // Run again: nothing to do, the same table.
+  const Result again = cli("sweep " + kSweep + " --jobs 2 --out " + one.string());
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(again.out.find("0 run now, 4 found from before"), std::string::npos) << again.out;
+  EXPECT_EQ(without_wall_clock(one / "sweep.csv"), without_wall_clock(two / "sweep.csv"));
+}
+
+TEST(Sweep, KilledAtARandomMomentAndResumedGivesTheSameTable) {
+  // 3 x 2 = 6 runs at one job: about 2 s, killed after the first one or two finished.
+  const std::string args = "sweep --set duration=1 --set controller.stage1.horizon=5,10,15 --seeds 1..2 --jobs 1 --out ";
+  const fs::path whole = fresh_dir("uninterrupted"), cut = fresh_dir("killed");
+  ASSERT_EQ(cli(args + whole.string()).status, 0);
+
+  const std::string command = std::string(QUADMPC_BINARY) + " " + args + cut.string() + " >/dev/null 2>&1";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::setpgid(0, 0);  // its own process group, so the kill takes the children too
+    ::execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid);
+  std::mt19937_64 rng(std::random_device{}());
+  const int want = 1 + static_cast<int>(rng() % 2);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (static_cast<int>(finished_runs(cut).size()) < want && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  std::this_thread::sleep_for(std::chrono::milliseconds(rng() % 150));  // anywhere inside the next run
+  ::kill(-pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep finished before it could be killed";
+
+  const auto before = finished_runs(cut);
+  ASSERT_GE(static_cast<int>(before.size()), want);
+  ASSERT_LT(before.size(), 6u) << "the sweep finished before it could be killed";
+  EXPECT_FALSE(fs::exists(cut / "sweep.csv"));
+  std::map<std::string, std::pair<ino_t, std::int64_t>> stamp;  // summary.json inode and mtime
+  for (const auto& id : before) {
+    struct stat st{};
+    ASSERT_EQ(::stat((cut / "runs" / id / "summary.json").c_str(), &st), 0) << "finished run without summary " << id;
+    stamp[id] = {st.st_ino, static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec};
+  }
+
+  const Result resumed = cli(args + cut.string());
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find(std::to_string(6 - before.size()) + " run now, " + std::to_string(before.size()) +
+                             " found from before"), std::string::npos) << resumed.out;
+  EXPECT_FALSE(has_tmp(cut));
+  EXPECT_EQ(without_wall_clock(cut / "sweep.csv"), without_wall_clock(whole / "sweep.csv"));
+  for (const auto& [id, s] : stamp) {  // nothing already done was redone
+    struct stat st{};
+    ASSERT_EQ(::stat((cut / "runs" / id / "summary.json").c_str(), &st), 0);
+    EXPECT_EQ(st.st_ino, s.first) << id;
+    EXPECT_EQ(static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec, s.second) << id;
+  }
+  // Every finished run's log equals the uninterrupted sweep's.
+  for (const auto& id : finished_runs(whole))
+    EXPECT_EQ(cli("compare " + (cut / "runs" / id).string() + " " + (whole / "runs" / id).string()).status, 0) << id;
+}
+
+TEST(Sweep, ShardsMergedEqualTheUnshardedSweep) {
+  const fs::path whole = fresh_dir("unsharded"), base = fresh_dir("shards");
+  ASSERT_EQ(cli("sweep " + kSweep + " --jobs 2 --out " + whole.string()).status, 0);
+  std::string dirs;
+  for (int k = 1; k <= 3; ++k) {
+    const fs::path d = base / ("shard-" + std::to_string(k));
+    const Result r = cli("sweep " + kSweep + " --shard " + std::to_string(k) + "/3 --out " + d.string());
+    ASSERT_EQ(r.status, 0) << r.err;
+    dirs += " " + d.string();
+    EXPECT_EQ(rows(d / "sweep.csv").size(), k == 1 ? 3u : 2u);  // indices {0, 3}, {1}, {2}
+  }
+  const Result m = cli("merge" + dirs + " --out " + (base / "merged").string());
+  ASSERT_EQ(m.status, 0) << m.err;
+  EXPECT_EQ(without_wall_clock(base / "merged" / "sweep.csv"), without_wall_clock(whole / "sweep.csv"));
+
+  // Missing, doubled and foreign shards are refused with one line.
+  const std::string s1 = (base / "shard-1").string(), s2 = (base / "shard-2").string(), s3 = (base / "shard-3").string();
+  for (const std::string bad : {s1 + " " + s2, s1 + " " + s1 + " " + s3, s1 + " " + s2 + " " + whole.string()}) {
+    const Result r = cli("merge " + bad + " --out " + (base / "bad").string());
+    EXPECT_EQ(r.status, 2) << bad;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  const fs::path other = base / "other-sweep";
+  ASSERT_EQ(cli("sweep --set duration=1 --set controller.stage1.horizon=5,15 --seeds 1..2 --shard 3/3 --out " +
+                    other.string()).status, 0);
+  const Result foreign = cli("merge " + s1 + " " + s2 + " " + other.string() + " --out " + (base / "bad").string());
+  EXPECT_EQ(foreign.status, 2);
+  EXPECT_NE(foreign.err.find("not a shard of the same sweep"), std::string::npos) << foreign.err;
+}
+
+TEST(Sweep, AFailingRunGetsAnErrorRowAndTheOthersFinish) {
+  // horizon 0 is rejected by the loader (in the parent); terminal_level 1e6 passes the loader
+  // but the child's design rejects it (exit 2); the remaining run succeeds.
+  const fs::path dir = fresh_dir("failing");
+  const std::string args = "sweep --set duration=1 --set controller.stage1.horizon=5,0 "
+                           "--set controller.stage2.terminal_level=0.01,1e6 --jobs 2 --out " + dir.string();
+  const Result r = cli(args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto t = rows(dir / "sweep.csv");
+  ASSERT_EQ(t.size(), 5u);
+  const int status = column(t[0], "status"), error = column(t[0], "error"), steps = column(t[0], "steps");
+  EXPECT_EQ(t[1][status], "ok");
+  EXPECT_EQ(t[1][steps], "10");
+  EXPECT_EQ(t[2][status], "error");
+  EXPECT_NE(t[2][error].find("terminal_level"), std::string::npos) << t[2][error];
+  EXPECT_EQ(t[2][steps], "");
+  for (int i : {3, 4}) {
+    EXPECT_EQ(t[i][status], "error");
+    EXPECT_NE(t[i][error].find("--set:2:29: controller.stage1.horizon: empty horizon"), std::string::npos) << t[i][error];
+  }
+  EXPECT_TRUE(fs::exists(dir / "runs" / (t[2][0] + ".error")));
+  EXPECT_FALSE(has_tmp(dir));
+
+  // A resume does not redo failed runs; --retry-failed does.
+  const Result again = cli(args);
+  EXPECT_NE(again.out.find("0 run now, 4 found from before"), std::string::npos) << again.out;
+  const Result retry = cli(args + " --retry-failed");
+  EXPECT_NE(retry.out.find("1 run now, 1 found from before"), std::string::npos) << retry.out;
+  const auto retried = rows(dir / "sweep.csv");
+  ASSERT_EQ(retried.size(), 5u);
+  EXPECT_EQ(retried[2][status], "error");
+  EXPECT_EQ(retried[2][error], t[2][error]);
+}
+
+TEST(Sweep, ResumingWithADifferentCommandIsRefused) {
+  const fs::path dir = fresh_dir("different");
+  ASSERT_EQ(cli("sweep --set duration=1 --set controller.stage1.horizon=5,10 --out " + dir.string()).status, 0);
+  for (const std::string other : {"--set duration=1 --set controller.stage1.horizon=5,15",
+                                   "--set duration=1 --set controller.stage1.horizon=5,10 --seeds 1..2",
+                                   "--set duration=1 --set controller.stage1.horizon=5,10 --shard 1/2"}) {
+    const Result r = cli("sweep " + other + " --out " + dir.string());
+    EXPECT_EQ(r.status, 2) << other;
+    EXPECT_NE(r.err.find("holds a different sweep"), std::string::npos) << r.err;
+  }
+}
+
+TEST(Sweep, AxisOverListValues) {
+  const fs::path dir = fresh_dir("lists");
+  const Result r = cli("sweep --set duration=1 --set 'goal.position=[10,0,1],[9,0,1.5]' --set 'name=\"x, y\"' --out " +
+                           dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string csv = slurp(dir / "sweep.csv");
+  EXPECT_NE(csv.find(",0,\"[10,0,1]\",1,ok,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",1,\"[9,0,1.5]\",1,ok,"), std::string::npos) << csv;
+}
+
+namespace {
+/// Removes this process's scratch folder when every test passed (kept for a look otherwise).
+class ScratchCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (::testing::UnitTest::GetInstance()->Passed()) fs::remove_all(work_dir());
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+}  // namespace
