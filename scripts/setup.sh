@@ -12,6 +12,7 @@ PACKAGES=(
   libeigen3-dev libyaml-cpp-dev coinor-libipopt-dev libcli11-dev libgtest-dev
   libslicot-dev liblapack-dev libblas-dev nlohmann-json3-dev libbenchmark-dev
   python3-matplotlib python3-numpy
+  parallel
 )
 
 install_missing() {

@@ -182,7 +182,7 @@ CompareResult compare_runs(const fs::path& run, const fs::path& reference, const
         if (is_wall_clock_summary_key(k)) continue;
         const bool in_a = sa.count(k), in_b = sb.count(k);
         if (!in_a || !in_b) {
-          result.summary_differences.push_back(k + ": only in " + (in_a ? std::string("the run") : std::string("the reference")));
+          result.summary_notes.push_back(k + " only in " + (in_a ? std::string("the run's") : std::string("the reference's")) + " summary.json");
           continue;
         }
         const auto& x = sa[k];

@@ -210,6 +210,7 @@ int run_compare(const CompareCliOptions& o) {
                 << quadmpc::io::format_double(d.allowed) << ")";
     std::cout << "\n";
   }
+  for (const auto& n : r.summary_notes) std::cout << "note: " << n << "\n";
   for (std::size_t i = 0; i < r.summary_differences.size() && i < 5; ++i)
     std::cout << "summary.json: " << r.summary_differences[i] << "\n";
   std::string excluded;

@@ -207,7 +207,7 @@ TEST(Sweep, ShardsMergedEqualTheUnshardedSweep) {
 
   // Missing, doubled and foreign shards are refused with one line.
   const std::string s1 = (base / "shard-1").string(), s2 = (base / "shard-2").string(), s3 = (base / "shard-3").string();
-  for (const std::string bad : {s1 + " " + s2, s1 + " " + s1 + " " + s3, s1 + " " + s2 + " " + whole.string()}) {
+  for (const std::string& bad : {s1 + " " + s2, s1 + " " + s1 + " " + s3, s1 + " " + s2 + " " + whole.string()}) {
     const Result r = cli("merge " + bad + " --out " + (base / "bad").string());
     EXPECT_EQ(r.status, 2) << bad;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;

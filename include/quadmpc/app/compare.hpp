@@ -44,12 +44,14 @@ struct CompareResult {
   std::optional<Divergence> first;
   std::optional<int> scenario_difference_line;  ///< first differing line of scenario.resolved.yaml
   std::vector<std::string> summary_differences; ///< "key: run=..., reference=..." (non-wall-clock)
+  std::vector<std::string> summary_notes;       ///< keys only one summary has (a newer format): not a mismatch
 
   bool match() const { return mismatched_cells == 0 && run_rows == reference_rows && summary_differences.empty(); }
 };
 
 /// Compares run/log.csv with reference/log.csv (a folder or the log file itself), and their
-/// summary.json numbers without the wall-clock ones when both folders have one. Numbers equal
+/// summary.json values without the wall-clock ones when both folders have one (a key only one
+/// of them has is a note, not a mismatch: summaries grow new metrics). Numbers equal
 /// as doubles match whatever the tolerance (so do two "nan"); text cells must be equal.
 /// Throws InputError on unusable input: a missing or unreadable file, different column sets,
 /// a row with the wrong number of cells, a --tol column that is not in the log.

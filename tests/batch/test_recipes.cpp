@@ -1,0 +1,36 @@
+// The shipped batch recipes, run for real on tiny sweeps: GNU parallel shards then merge (in
+// the default suite), and a Slurm job array on a single-node cluster started for the test
+// (opt-in: QUADMPC_TEST_SLURM=1, see scripts/batch/slurm_local.sh).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "batch/batch_test_util.hpp"
+
+using namespace batch_test;
+
+namespace {
+const std::string kSweep = "--set duration=1 --set controller.stage1.horizon=5,10 --seeds 1..2";
+}
+
+TEST(Recipes, GnuParallelShardsMergeToTheUnshardedTable) {
+  ASSERT_EQ(shell("command -v parallel").status, 0) << "GNU parallel is missing: scripts/setup.sh installs it";
+  const fs::path whole = fresh_dir("recipe_whole"), sharded = fresh_dir("recipe_parallel");
+  ASSERT_EQ(cli("sweep " + kSweep + " --jobs 2 --out " + whole.string()).status, 0);
+  const Result r = shell("QUADMPC=" + std::string(QUADMPC_BINARY) + " " + source_path("scripts/batch/parallel_sweep.sh") +
+                         " -n 3 " + sharded.string() + " -- " + kSweep);
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("merged 3 shards: 4 runs, 0 failed"), std::string::npos) << r.out;
+  EXPECT_EQ(without_wall_clock(sharded / "sweep.csv"), without_wall_clock(whole / "sweep.csv"));
+  for (int k = 1; k <= 3; ++k) EXPECT_TRUE(fs::exists(sharded / ("shard-" + std::to_string(k)) / "sweep.json"));
+  fs::remove_all(whole);
+  fs::remove_all(sharded);
+}
+
+TEST(Recipes, SlurmJobArrayOnALocalCluster) {
+  const char* opt_in = std::getenv("QUADMPC_TEST_SLURM");
+  if (!opt_in || std::string(opt_in) != "1") GTEST_SKIP() << "opt-in: QUADMPC_TEST_SLURM=1 (needs slurm-wlm and munge, root)";
+  const Result r = shell("QUADMPC=" + std::string(QUADMPC_BINARY) + " " + source_path("scripts/batch/slurm_local.sh"));
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("slurm_local: merged table equals the unsharded one"), std::string::npos) << r.out << r.err;
+}

@@ -1,0 +1,53 @@
+# quadmpc scenario, fully resolved (every key; units and meaning in scenarios/README.md).
+name: "constant_wind"
+seed: 1
+duration: 10
+gravity: 9.81
+vehicle:
+  mass: 0.468
+  arm_length: 0.225
+  inertia: [0.004856, 0.004856, 0.008801]
+  yaw_moment_coefficient: 0.0383
+  radius: 0.3
+start:
+  position: [0, 0, 1]
+goal:
+  position: [5, 2, 1.5]
+  tolerance: 0.05
+obstacles: []
+wind:
+  acceleration: [1, -0.6, 0.3]
+noise:
+  position_std: 0
+  other_std: 0
+plant:
+  substeps: 10
+controller:
+  dt: 0.1
+  discretization: zoh
+  solver: ipopt
+  stage1:
+    horizon: 10
+  stage2:
+    horizon: 30
+    terminal_level: 0.01
+  weights:
+    position_xy: 1
+    position_z: 1
+    velocity: 1
+    angle: 1
+    angular_rate: 1
+    input: 0.02
+  max_tilt: 0.5
+  obstacle_margin: 0.1
+  random_tilt: 0.05
+  soft_penalty: 1000
+  stage2_switch_margin: 0.05
+  max_iterations: 100
+  tilt_compensation: false
+  fault_injection:
+    fraction: 0
+    mode: mixed
+observer:
+  eigenvalues: [-0.1, -0.1, -0.1, -0.03, -0.03, -0.03, 0.3, 0.3, 0.6, 0.6, -0.05, -0.05, -0.05]
+  design: place
