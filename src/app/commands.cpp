@@ -135,6 +135,7 @@ nlohmann::json summary_json(const sim::Summary& s) {
   j["solver_failures"] = s.solver_failures;
   j["fallbacks"] = s.fallbacks;
   j["terminal_relaxed_steps"] = s.terminal_relaxed_steps;
+  j["injected_faults"] = s.injected_faults;
   j["soft_violation_steps"] = s.soft_violation_steps;
   j["solve_time_ms"] = {{"mean", s.solve_time_ms.mean}, {"p50", s.solve_time_ms.p50},
                         {"p95", s.solve_time_ms.p95}, {"max", s.solve_time_ms.max}};

@@ -72,8 +72,11 @@ bool MpcController::usable(const ocp::OcpQp& qp, const ocp::OcpSolution& sol,
   if (r.status != solvers::SolveStatus::kSolved) return false;
   if (static_cast<int>(sol.u.size()) != qp.horizon || static_cast<int>(sol.x.size()) != qp.horizon + 1)
     return false;
+  for (const auto& u : sol.u)
+    if (!u.allFinite()) return false;  // the whole plan: it may be replayed as a fallback
+  for (const auto& x : sol.x)
+    if (!x.allFinite()) return false;
   const InputVector& u0 = sol.u[0];
-  if (!u0.allFinite()) return false;
   constexpr double kBoundTolerance = 1e-6;  // [N]
   return ((u0 - model_.u_ub).array() <= kBoundTolerance).all() &&
          ((model_.u_lb - u0).array() <= kBoundTolerance).all();
@@ -129,12 +132,14 @@ MpcOutput MpcController::step(const MpcInput& in) {
   shift_into_warm_start(qp_);
   out.result = solver_->solve(qp_, have_warm_ ? &warm_ : nullptr, solution_);
   bool ok = usable(qp_, solution_, out.result);
+  if (!ok) ++out.failed_solves;
   if (!ok && qp_.terminal.active) {
     // The terminal set can be out of reach from far away: keep the terminal cost, drop the set.
     qp_.terminal.active = false;
     out.terminal_relaxed = true;
     out.result = solver_->solve(qp_, nullptr, solution_);
     ok = usable(qp_, solution_, out.result);
+    if (!ok) ++out.failed_solves;
   }
   if (ok) {
     out.u = solution_.u[0];

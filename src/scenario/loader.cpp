@@ -530,7 +530,18 @@ SlotPtr root_slot(Scenario& s) {
              [&c] {
                return std::make_unique<EnumSlot<bool>>(
                    c.tilt_compensation, std::vector<std::pair<std::string, bool>>{{"true", true}, {"false", false}});
-             }}})},
+             }},
+            {"fault_injection",
+             map({{"fraction", number(c.fault_injection.fraction)},
+                  {"mode",
+                   [&c] {
+                     return std::make_unique<EnumSlot<FaultMode>>(
+                         c.fault_injection.mode, std::vector<std::pair<std::string, FaultMode>>{
+                                                     {"fail", FaultMode::kFail},
+                                                     {"nan", FaultMode::kNan},
+                                                     {"wrong_size", FaultMode::kWrongSize},
+                                                     {"mixed", FaultMode::kMixed}});
+                   }}})}})},
       {"observer",
        map({{"eigenvalues", [&s] { return std::make_unique<EigenvalueListSlot>(s.observer.eigenvalues); }},
             {"design",

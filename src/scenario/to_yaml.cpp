@@ -84,6 +84,11 @@ std::string to_yaml(const Scenario& s) {
   y += "  stage2_switch_margin: " + num(c.stage2_switch_margin) + "\n";
   y += "  max_iterations: " + std::to_string(c.max_iterations) + "\n";
   y += std::string("  tilt_compensation: ") + (c.tilt_compensation ? "true" : "false") + "\n";
+  y += "  fault_injection:\n    fraction: " + num(c.fault_injection.fraction) + "\n";
+  {
+    const char* modes[] = {"fail", "nan", "wrong_size", "mixed"};
+    y += std::string("    mode: ") + modes[static_cast<int>(c.fault_injection.mode)] + "\n";
+  }
   y += "observer:\n  eigenvalues: [";
   for (std::size_t i = 0; i < s.observer.eigenvalues.size(); ++i) {
     const std::complex<double> z = s.observer.eigenvalues[i];
@@ -117,7 +122,8 @@ bool operator==(const Scenario& a, const Scenario& b) {
            x.max_tilt == y.max_tilt && x.obstacle_margin == y.obstacle_margin &&
            x.random_tilt == y.random_tilt && x.soft_penalty == y.soft_penalty &&
            x.stage2_switch_margin == y.stage2_switch_margin && x.max_iterations == y.max_iterations &&
-           x.tilt_compensation == y.tilt_compensation;
+           x.tilt_compensation == y.tilt_compensation &&
+           x.fault_injection.fraction == y.fault_injection.fraction && x.fault_injection.mode == y.fault_injection.mode;
   };
   return a.name == b.name && a.seed == b.seed && a.duration == b.duration && a.gravity == b.gravity &&
          same_vehicle(a.vehicle, b.vehicle) && a.start_position == b.start_position &&

@@ -181,6 +181,7 @@ void validate_located(const Scenario& s, const std::string& source, const Locati
   check.positive("controller.soft_penalty", c.soft_penalty);
   check.non_negative("controller.stage2_switch_margin", c.stage2_switch_margin, " m");
   check.integer("controller.max_iterations", c.max_iterations, 1, 10000);
+  check.interval("controller.fault_injection.fraction", c.fault_injection.fraction, 0.0, 1.0, false, "");
 
   const auto& eigenvalues = s.observer.eigenvalues;
   if (eigenvalues.size() != kEigenvalueCount)

@@ -10,6 +10,7 @@
 #include "quadmpc/observer/luenberger.hpp"
 #include "quadmpc/obstacles/convexify.hpp"
 #include "quadmpc/obstacles/projection.hpp"
+#include "quadmpc/solvers/fault_injection.hpp"
 #include "quadmpc/target/target_selector.hpp"
 
 namespace quadmpc::sim {
@@ -18,6 +19,7 @@ namespace {
 
 constexpr std::uint64_t kNoiseStream = 1;
 constexpr std::uint64_t kTiltStream = 2;
+constexpr std::uint64_t kFaultStream = 3;
 /// Convergence threshold of the wind estimate when the wind is zero (10 % of nothing) [m/s^2].
 constexpr double kDisturbanceFloor = 0.01;
 
@@ -130,6 +132,13 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
   solvers::SolverSettings settings;
   settings.max_iterations = cfg.max_iterations;
   mpc::MpcController controller(mm, cfg.solver, settings);
+  const solvers::FaultInjectingSolver* faults = nullptr;
+  if (cfg.fault_injection.fraction > 0.0) {
+    auto wrapped = std::make_unique<solvers::FaultInjectingSolver>(
+        solvers::make_solver(cfg.solver, settings), cfg.fault_injection, Random::derive(s.seed, kFaultStream));
+    faults = wrapped.get();
+    controller.set_solver(std::move(wrapped));
+  }
 
   target::TargetSelector selector;
   {
@@ -257,7 +266,7 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
     if (row.clearance < 0.0) ++sum.collisions;
     sum.max_tilt = std::max({sum.max_tilt, std::abs(x(plant_index::kPhi)), std::abs(x(plant_index::kTheta))});
     sum.max_yaw = std::max(sum.max_yaw, std::abs(x(plant_index::kPsi)));
-    if (out.result.status != solvers::SolveStatus::kSolved) ++sum.solver_failures;
+    sum.solver_failures += out.failed_solves;
     if (out.source != mpc::InputSource::kOptimal) ++sum.fallbacks;
     if (out.terminal_relaxed) ++sum.terminal_relaxed_steps;
     if (out.max_soft_violation > 1e-6) ++sum.soft_violation_steps;
@@ -286,6 +295,7 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
   }
 
   sum.steps = steps;
+  sum.injected_faults = faults ? faults->injected() : 0;
   sum.final_position_error = (x.head<3>() - s.goal_position).norm();
   const int tail = std::min(steps, static_cast<int>(std::lround(2.0 / dt)));
   for (int k = steps - tail; k < steps; ++k)

@@ -19,9 +19,9 @@ model::DiscreteModel paper_model(Discretization method) {
 TEST(Observer, AugmentedModelHasConstantDisturbance) {
   const auto m = paper_model(Discretization::kZoh);
   const auto a = observer::augment(m);
-  EXPECT_EQ(a.A.bottomLeftCorner<3, 10>().cwiseAbs().maxCoeff(), 0.0);  // d+ = d (not the paper's typo)
-  EXPECT_EQ((a.A.bottomRightCorner<3, 3>() - Matrix3::Identity()).cwiseAbs().maxCoeff(), 0.0);
-  EXPECT_EQ((a.A.topRightCorner<10, 3>() - m.Bd).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((a.A.bottomLeftCorner<3, 10>().cwiseAbs().maxCoeff()), 0.0);  // d+ = d (not the paper's typo)
+  EXPECT_EQ(((a.A.bottomRightCorner<3, 3>() - Matrix3::Identity()).cwiseAbs().maxCoeff()), 0.0);
+  EXPECT_EQ(((a.A.topRightCorner<10, 3>() - m.Bd).cwiseAbs().maxCoeff()), 0.0);
 }
 
 TEST(Observer, PlacesThePaperEigenvaluesForBothDiscretizations) {

@@ -125,3 +125,24 @@ TEST(ClosedLoop, LogHasUniqueColumnsAndIncreasingTime) {
   const std::string csv = sim::log_csv(r);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21);
 }
+
+TEST(ClosedLoop, InjectedSolverFaultsAreCaughtAndTheDroneStillAvoidsTheObstacles) {
+  // The whole flight with a mixture of faults; each kind alone over the first 8 s.
+  for (const std::string mode : {"mixed", "nan", "wrong_size", "fail"}) {
+    const bool whole = mode == "mixed";
+    const auto r = run("paper", {"controller.fault_injection.fraction=0.3", "controller.fault_injection.mode=" + mode,
+                                 whole ? "duration=30" : "duration=8"});
+    const auto& s = r.summary;
+    const int steps = whole ? 300 : 80;
+    EXPECT_EQ(s.collisions, 0) << mode;
+    EXPECT_GT(s.injected_faults, steps / 6) << mode;  // about 30 % of the solves
+    EXPECT_LT(s.injected_faults, steps / 2) << mode;
+    EXPECT_GE(s.solver_failures, s.injected_faults) << mode;  // every injected fault is caught
+    EXPECT_GE(s.fallbacks, 1) << mode;
+    for (const auto& row : r.log) {
+      ASSERT_TRUE(row.F.allFinite()) << mode << " t=" << row.t;
+      ASSERT_GE(row.F.minCoeff(), 0.0);
+    }
+    if (whole) EXPECT_TRUE(s.reached_goal);
+  }
+}

@@ -51,6 +51,8 @@ struct MpcOutput {
   InputSource source = InputSource::kOptimal;
   solvers::SolveResult result;          ///< of the (last) solve this step
   bool terminal_relaxed = false;        ///< stage 2 solve retried without the terminal set
+  int failed_solves = 0;                ///< solves this step that were not usable (bad status, or
+                                        ///< a "solved" answer that was non-finite or misshapen)
   double max_soft_violation = 0.0;      ///< largest halfplane slack in the plan [m]
 };
 

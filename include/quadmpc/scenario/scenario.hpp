@@ -40,6 +40,18 @@ struct Weights {
   double input = 0.02;        ///< [1/N^2] rotor force deviation
 };
 
+/// Test aid: make a fraction of the QP solves fail or return garbage (controller.fault_injection).
+enum class FaultMode {
+  kFail,       ///< status numerical_error, no solution
+  kNan,        ///< status solved, but the first input is NaN
+  kWrongSize,  ///< status solved, but the plan is one step short
+  kMixed,      ///< one of the three above, drawn per fault
+};
+struct FaultInjectionConfig {
+  double fraction = 0.0;  ///< share of solves to corrupt, in [0, 1]
+  FaultMode mode = FaultMode::kMixed;
+};
+
 struct ControllerConfig {
   double dt = 0.1;                                      ///< control period [s]
   Discretization discretization = Discretization::kZoh;  ///< zoh (default) or euler (paper)
@@ -57,6 +69,7 @@ struct ControllerConfig {
   /// Divide the hover thrust by cos(phi_hat) cos(theta_hat) so a tilted vehicle still carries its
   /// weight as the linear model assumes (off in the paper; see README "Model").
   bool tilt_compensation = false;
+  FaultInjectionConfig fault_injection;  ///< off (fraction 0) unless a test asks for it
 };
 
 /// How the observer gain is chosen among those that place the eigenvalues.

@@ -61,9 +61,11 @@ struct Summary {
   int collisions = 0;                   ///< steps with negative clearance
   double max_tilt = 0.0;                ///< max |phi|, |theta| [rad]
   double max_yaw = 0.0;                 ///< max |psi| [rad]
-  int solver_failures = 0;              ///< solves that did not return kSolved
+  int solver_failures = 0;              ///< solves not usable: status other than solved, or a
+                                        ///< "solved" answer that was non-finite or misshapen
   int fallbacks = 0;                    ///< steps whose input did not come from a solve
   int terminal_relaxed_steps = 0;
+  int injected_faults = 0;              ///< solves corrupted by controller.fault_injection
   int soft_violation_steps = 0;         ///< steps whose plan used a halfplane slack > 1e-6 m
   SolveTimeStats solve_time_ms;
   double wall_time_s = 0.0;

@@ -1,0 +1,26 @@
+#pragma once
+// Fault injection for tests of the control loop's failure handling: a solver decorator that makes
+// a chosen fraction of solves fail or return garbage, deterministically from a seed.
+#include <cstdint>
+#include <memory>
+
+#include "quadmpc/common/random.hpp"
+#include "quadmpc/solvers/qp_solver.hpp"
+
+namespace quadmpc::solvers {
+
+class FaultInjectingSolver : public QpSolver {
+ public:
+  FaultInjectingSolver(std::unique_ptr<QpSolver> inner, const FaultInjectionConfig& config, std::uint64_t seed);
+  std::string_view name() const override { return "fault_injection"; }
+  SolveResult solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start, ocp::OcpSolution& solution) override;
+  int injected() const { return injected_; }  ///< faults injected so far
+
+ private:
+  std::unique_ptr<QpSolver> inner_;
+  FaultInjectionConfig config_;
+  Random rng_;
+  int injected_ = 0;
+};
+
+}  // namespace quadmpc::solvers
