@@ -94,6 +94,11 @@ if(QUADMPC_BUILD_TESTS)
   quadmpc_test(mpc DEPS quadmpc_mpc)
   quadmpc_test(sim DEPS quadmpc_sim)
   quadmpc_test(cli DEPS quadmpc_app)
+  if(TARGET quadmpc)
+    # The plotting tool on a short run and a small sweep (skips with 77 without matplotlib).
+    add_test(NAME plots COMMAND ${PROJECT_SOURCE_DIR}/tests/plots/test_plot.sh $<TARGET_FILE:quadmpc>)
+    set_tests_properties(plots PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  endif()
   if(TARGET test_cli AND TARGET quadmpc)
     add_dependencies(test_cli quadmpc)  # these tests run the binary
   endif()
