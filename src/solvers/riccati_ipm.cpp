@@ -1,0 +1,1029 @@
+// The riccati backend's interior point method (see riccati_ipm.hpp and riccati_solver.hpp).
+//
+// Every inequality is written as c(z) + t = 0 with a slack t >= 0 and a multiplier lam >= 0
+// (infeasible start: c(z) + t = r need not be zero before convergence). A Newton step of the
+// perturbed KKT system, lam * t = sigma * mu, eliminates dt and dlam row by row:
+//   dlam = (lam / t) * dc + beta,   beta = (lam * r - r_c) / t,   r_c = lam * t + corr - sigma mu,
+// which adds (lam / t) a a' to the Hessian and a * (lam + beta) to the gradient of the stage
+// that row a belongs to. A soft row also carries its slack s >= 0 (multiplier lam_s) and the
+// stationarity w - lam - lam_s = 0; s is eliminated per row, giving the effective weight
+// 1 / (t / lam + s / lam_s). The terminal ellipsoid adds 2 lam_T P (Hessian of the Lagrangian)
+// plus (lam_T / t_T) grad grad'. What is left is an equality-constrained LQ problem in
+// (dx, du), solved by one Riccati recursion whose dynamics multipliers are the new pi and
+// whose per-stage input equalities are eliminated exactly in the stage's 4 x 4 KKT system.
+#include "riccati_ipm.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Cholesky>
+
+namespace quadmpc::solvers::QUADMPC_RICCATI_NS {
+namespace {
+
+template <int n>
+void load_bounds(BoundBlock<n>& blk, const Eigen::Matrix<double, n, 1>& bound, bool enabled) {
+  for (int i = 0; i < n; ++i) {
+    const bool finite = enabled && std::isfinite(bound(i));
+    blk.mask(i) = finite ? 1.0 : 0.0;
+    blk.bound(i) = finite ? bound(i) : 0.0;
+  }
+  blk.t.setOnes();
+  blk.lam.setZero();
+  blk.r.setZero();
+  blk.beta.setZero();
+  blk.dt.setZero();
+  blk.dlam.setZero();
+  blk.corr.setZero();
+}
+
+/// Slack and multiplier from the current z: t = max(-sgn (z - bound), floor), lam = mu / t.
+/// With a dual warm start lam_ws (may be null), lam = max(lam_ws, mu / t).
+template <int n>
+void init_bounds(BoundBlock<n>& blk, const Eigen::Matrix<double, n, 1>& z, double sgn,
+                 double floor, double mu, const Eigen::Matrix<double, n, 1>* lam_ws) {
+  for (int i = 0; i < n; ++i) {
+    if (blk.mask(i) == 0.0) continue;
+    blk.t(i) = std::max(-sgn * (z(i) - blk.bound(i)), floor);
+    blk.lam(i) = mu / blk.t(i);
+    if (lam_ws != nullptr && std::isfinite((*lam_ws)(i))) blk.lam(i) = std::max(blk.lam(i), (*lam_ws)(i));
+  }
+}
+
+template <int n>
+void bound_residual(BoundBlock<n>& blk, const Eigen::Matrix<double, n, 1>& z, double sgn) {
+  blk.r = blk.mask.cwiseProduct(sgn * (z - blk.bound) + blk.t);
+}
+
+template <int n>
+double bound_complementarity_sum(const BoundBlock<n>& blk) {
+  return blk.mask.cwiseProduct(blk.t).cwiseProduct(blk.lam).sum();
+}
+
+template <int n>
+double bound_complementarity_max(const BoundBlock<n>& blk) {
+  return blk.mask.cwiseProduct(blk.t).cwiseProduct(blk.lam).maxCoeff();
+}
+
+template <int n>
+Eigen::Matrix<double, n, 1> bound_weight(const BoundBlock<n>& blk) {
+  return blk.mask.cwiseProduct(blk.lam.cwiseQuotient(blk.t));
+}
+
+template <int n>
+void bound_beta(BoundBlock<n>& blk, double sigma_mu) {
+  const auto rc = blk.lam.cwiseProduct(blk.t) + blk.corr - Eigen::Matrix<double, n, 1>::Constant(sigma_mu);
+  blk.beta = blk.mask.cwiseProduct((blk.lam.cwiseProduct(blk.r) - rc).cwiseQuotient(blk.t));
+}
+
+/// dt and dlam of sgn * (z - bound) + t = 0 for the primal direction dz.
+template <int n>
+void bound_recover(BoundBlock<n>& blk, const Eigen::Matrix<double, n, 1>& dz, double sgn) {
+  const Eigen::Matrix<double, n, 1> a = sgn * dz;
+  blk.dt = blk.mask.cwiseProduct(-blk.r - a);
+  blk.dlam = bound_weight(blk).cwiseProduct(a) + blk.beta;
+}
+
+/// Largest alpha in (0, cap] with v + alpha dv >= 0.
+template <typename V>
+double step_to_boundary(const V& v, const V& dv, double cap) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (dv(i) < 0.0) cap = std::min(cap, -v(i) / dv(i));
+  }
+  return cap;
+}
+
+template <int n>
+double bound_step(const BoundBlock<n>& blk, double cap) {
+  cap = step_to_boundary(blk.t, blk.dt, cap);
+  return step_to_boundary(blk.lam, blk.dlam, cap);
+}
+
+template <int n>
+double bound_mu_sum(const BoundBlock<n>& blk, double alpha) {
+  return blk.mask
+      .cwiseProduct((blk.t + alpha * blk.dt).cwiseProduct(blk.lam + alpha * blk.dlam))
+      .sum();
+}
+
+template <int n>
+void bound_store_corrector(BoundBlock<n>& blk) {
+  blk.corr = blk.dt.cwiseProduct(blk.dlam);
+}
+
+template <int n>
+void bound_step_take(BoundBlock<n>& blk, double alpha) {
+  blk.t += alpha * blk.dt;
+  blk.lam += alpha * blk.dlam;
+}
+
+constexpr int kRefinementPasses = 3;
+constexpr int kNoProgressIterations = 25;  // iterations without a better iterate -> stop
+
+double inf_norm(const auto& v) { return v.size() == 0 ? 0.0 : v.cwiseAbs().maxCoeff(); }
+
+/// Orthonormal bases of range(E') (Yb, with E' = Yb R) and of null(E) (Zb), by modified
+/// Gram-Schmidt applied twice; false when E is (numerically) rank deficient.
+bool equality_basis(const ocp::EqualityMatrix& E, StageWork& S) {
+  const int ne = static_cast<int>(E.rows());
+  const double tiny = 1e-10 * std::max(1.0, inf_norm(E));
+  S.Yb.setZero(kInputs, ne);
+  EqSquare R = EqSquare::Zero(ne, ne);
+  for (int i = 0; i < ne; ++i) {
+    InputVector v = E.row(i).transpose();
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int j = 0; j < i; ++j) {
+        const double c = S.Yb.col(j).dot(v);
+        R(j, i) += c;
+        v -= c * S.Yb.col(j);
+      }
+    }
+    R(i, i) = v.norm();
+    if (!(R(i, i) > tiny)) return false;
+    S.Yb.col(i) = v / R(i, i);
+  }
+  S.Rinv = R.triangularView<Eigen::Upper>().solve(EqSquare::Identity(ne, ne));
+  S.RinvT = S.Rinv.transpose();
+  const int nz = kInputs - ne;
+  S.Zb.setZero(kInputs, nz);
+  int found = 0;
+  for (int c = 0; c < kInputs && found < nz; ++c) {
+    InputVector v = InputVector::Unit(c);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int j = 0; j < ne; ++j) v -= S.Yb.col(j).dot(v) * S.Yb.col(j);
+      for (int j = 0; j < found; ++j) v -= S.Zb.col(j).dot(v) * S.Zb.col(j);
+    }
+    if (v.norm() > 1e-3) S.Zb.col(found++) = v.normalized();
+  }
+  return found == nz;
+}
+
+}  // namespace
+
+void RiccatiIpm::load_data(const ocp::OcpQp& qp) {
+  N_ = qp.horizon;
+  if (static_cast<int>(stages_.size()) < N_ + 1) stages_.resize(N_ + 1);
+  num_inequalities_ = 0;
+  equality_rank_ok_ = true;
+  scale_dual_ = 1.0;
+  scale_primal_ = std::max(1.0, inf_norm(qp.x0));
+  for (int k = 0; k <= N_; ++k) {
+    const ocp::Stage& st = qp.stages[k];
+    StageWork& S = stages_[k];
+    const bool has_input = k < N_;
+    load_bounds(S.xl, st.x_lb, k >= 1);
+    load_bounds(S.xu, st.x_ub, k >= 1);
+    load_bounds(S.ul, st.u_lb, has_input);
+    load_bounds(S.uu, st.u_ub, has_input);
+    const int ng = st.num_general();
+    for (auto* v : {&S.t, &S.lam, &S.s, &S.lam_s, &S.soft_mask, &S.r_g, &S.r_w, &S.d_eff,
+                    &S.beta_eff, &S.beta_g, &S.beta_s, &S.corr, &S.corr_s, &S.dt, &S.dlam,
+                    &S.ds, &S.dlam_s}) {
+      v->setZero(ng);
+    }
+    for (int i = 0; i < ng; ++i) S.soft_mask(i) = st.soft(i) > 0.0 ? 1.0 : 0.0;
+    const int ne = has_input ? st.num_equality() : 0;
+    if (ne > 0 && !equality_basis(st.E, S)) equality_rank_ok_ = false;
+    for (auto* v : {&S.nu, &S.nu_lin, &S.r_eq, &S.rhs_eq, &S.acc_nu}) v->setZero(ne);
+    S.x.setZero();
+    S.u.setZero();
+    S.pi.setZero();
+    S.dx.setZero();
+    S.du.setZero();
+    S.pi_lin.setZero();
+    S.r_dyn.setZero();
+
+    num_inequalities_ += static_cast<int>(S.xl.mask.sum() + S.xu.mask.sum() + S.ul.mask.sum() +
+                                          S.uu.mask.sum() + S.soft_mask.sum()) + ng;
+    scale_dual_ = std::max({scale_dual_, inf_norm(st.q), has_input ? inf_norm(st.r) : 0.0});
+    scale_primal_ = std::max({scale_primal_, has_input ? inf_norm(st.b) : 0.0,
+                              inf_norm(st.g), ne > 0 ? inf_norm(st.e) : 0.0,
+                              inf_norm(S.xl.bound), inf_norm(S.xu.bound), inf_norm(S.ul.bound),
+                              inf_norm(S.uu.bound)});
+  }
+  terminal_ = TerminalWork{};
+  terminal_.active = qp.terminal.active;
+  if (terminal_.active) {
+    ++num_inequalities_;
+    scale_primal_ = std::max(scale_primal_, std::abs(qp.terminal.level));
+  }
+}
+
+void RiccatiIpm::initialize(const ocp::OcpQp& qp, const ocp::OcpSolution* ws) {
+  const bool warm = ws != nullptr;
+  const double floor = warm ? options_.warm_slack : options_.initial_slack;
+  const double mu0 = warm ? options_.warm_mu : options_.initial_mu;
+  const bool duals = warm && options_.warm_start_duals;
+
+  // Primal: the warm start, or the unconstrained LQ optimum (one Newton step with every
+  // multiplier at zero), falling back to a rollout of the smallest admissible inputs.
+  stages_[0].x = qp.x0;
+  for (int k = 0; k < N_; ++k) {
+    const ocp::Stage& st = qp.stages[k];
+    StageWork& S = stages_[k];
+    if (warm) {
+      S.u = ws->u[k];
+      stages_[k + 1].x = ws->x[k + 1];
+    } else {
+      for (int i = 0; i < kInputs; ++i) S.u(i) = std::clamp(0.0, st.u_lb(i), st.u_ub(i));
+      stages_[k + 1].x = st.A * S.x + st.B * S.u + st.b;
+    }
+    if (duals) {
+      S.pi = ws->pi[k];
+      S.nu = ws->nu[k];
+    }
+  }
+
+  if (!warm && options_.cold_start_lqr) {
+    for (int k = 0; k <= N_; ++k) {
+      StageWork& S = stages_[k];
+      S.t.setOnes();
+      S.s = S.soft_mask;
+      S.lam.setZero();
+      S.lam_s.setZero();
+      S.pi.setZero();
+      S.nu.setZero();
+    }
+    terminal_.t = 1.0;
+    terminal_.lam = 0.0;
+    compute_residuals(qp);
+    if (factorize(qp)) {
+      solve_newton(qp, 0.0, 0);
+      bool finite = true;
+      for (int k = 0; k <= N_; ++k) finite = finite && stages_[k].dx.allFinite() && stages_[k].du.allFinite();
+      if (finite) {
+        // Keep whichever start violates the hard constraints less (LQ optimum or rollout).
+        const double rollout_violation = hard_violation(qp);
+        for (int k = 0; k <= N_; ++k) {
+          if (k >= 1) stages_[k].x += stages_[k].dx;
+          if (k < N_) stages_[k].u += stages_[k].du;
+        }
+        if (hard_violation(qp) > rollout_violation) {
+          for (int k = 0; k <= N_; ++k) {
+            if (k >= 1) stages_[k].x -= stages_[k].dx;
+            if (k < N_) stages_[k].u -= stages_[k].du;
+          }
+        }
+      }
+    }
+  }
+
+  for (int k = 0; k <= N_; ++k) {
+    const ocp::Stage& st = qp.stages[k];
+    StageWork& S = stages_[k];
+    init_bounds(S.xl, S.x, -1.0, floor, mu0, duals ? &ws->mu_x_lb[k] : nullptr);
+    init_bounds(S.xu, S.x, 1.0, floor, mu0, duals ? &ws->mu_x_ub[k] : nullptr);
+    if (k < N_) {
+      init_bounds(S.ul, S.u, -1.0, floor, mu0, duals ? &ws->mu_u_lb[k] : nullptr);
+      init_bounds(S.uu, S.u, 1.0, floor, mu0, duals ? &ws->mu_u_ub[k] : nullptr);
+    }
+    const int ng = st.num_general();
+    if (ng == 0) continue;
+    ocp::GeneralVector c = st.G * S.x - st.g;
+    if (k < N_) c.noalias() += st.D * S.u;
+    for (int i = 0; i < ng; ++i) {
+      if (S.soft_mask(i) > 0.0) {
+        // s >= floor with t = s - c >= floor; lam + lam_s = w exactly.
+        double s = std::max(c(i) + floor, floor);
+        if (warm) s = std::max(s, ws->s[k](i));
+        S.s(i) = s;
+        S.t(i) = s - c(i);
+        const double w = st.soft(i);
+        double lam = std::min(mu0 / S.t(i), 0.5 * w);
+        if (duals && std::isfinite(ws->mu_g[k](i))) lam = std::clamp(ws->mu_g[k](i), 0.05 * w, 0.95 * w);
+        S.lam(i) = lam;
+        S.lam_s(i) = w - lam;
+      } else {
+        S.s(i) = 0.0;
+        S.lam_s(i) = 0.0;
+        S.t(i) = std::max(-c(i), floor);
+        S.lam(i) = mu0 / S.t(i);
+        if (duals && std::isfinite(ws->mu_g[k](i))) S.lam(i) = std::max(S.lam(i), ws->mu_g[k](i));
+      }
+    }
+  }
+
+  if (terminal_.active) {
+    const StateVector e = stages_[N_].x - qp.terminal.center;
+    const double h = e.dot(qp.terminal.P * e) - qp.terminal.level;
+    terminal_.t = std::max(-h, floor * std::max(qp.terminal.level, 1e-3));
+    terminal_.lam = mu0 / terminal_.t;
+    if (duals && std::isfinite(ws->mu_terminal)) terminal_.lam = std::max(terminal_.lam, ws->mu_terminal);
+  }
+}
+
+double RiccatiIpm::hard_violation(const ocp::OcpQp& qp) const {
+  double v = 0.0;
+  const auto positive = [](const auto& e) { return e.cwiseMax(0.0).sum(); };
+  for (int k = 0; k <= N_; ++k) {
+    const ocp::Stage& st = qp.stages[k];
+    const StageWork& S = stages_[k];
+    v += positive(S.xu.mask.cwiseProduct(S.x - S.xu.bound)) +
+         positive(S.xl.mask.cwiseProduct(S.xl.bound - S.x));
+    if (k < N_) {
+      v += positive(S.uu.mask.cwiseProduct(S.u - S.uu.bound)) +
+           positive(S.ul.mask.cwiseProduct(S.ul.bound - S.u));
+    }
+    for (int i = 0; i < st.num_general(); ++i) {
+      if (S.soft_mask(i) > 0.0) continue;
+      double c = st.G.row(i).dot(S.x) - st.g(i);
+      if (k < N_) c += st.D.row(i).dot(S.u);
+      v += std::max(c, 0.0);
+    }
+  }
+  if (terminal_.active) {
+    const StateVector e = stages_[N_].x - qp.terminal.center;
+    v += std::max(e.dot(qp.terminal.P * e) - qp.terminal.level, 0.0);
+  }
+  return v;
+}
+
+RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
+  Norms n;
+  double comp_sum = 0.0, lam_sum = 0.0;
+  for (int k = 0; k <= N_; ++k) {
+    const ocp::Stage& st = qp.stages[k];
+    StageWork& S = stages_[k];
+    const bool has_input = k < N_;
+    S.grad_x.noalias() = st.Q * S.x;
+    S.grad_x += st.q;
+    if (k >= 1) {
+      bound_residual(S.xl, S.x, -1.0);
+      bound_residual(S.xu, S.x, 1.0);
+      S.grad_x += S.xu.lam - S.xl.lam;
+      n.primal = std::max({n.primal, inf_norm(S.xl.r), inf_norm(S.xu.r)});
+      comp_sum += bound_complementarity_sum(S.xl) + bound_complementarity_sum(S.xu);
+      lam_sum += S.xl.lam.sum() + S.xu.lam.sum();
+      n.complementarity = std::max({n.complementarity, bound_complementarity_max(S.xl),
+                                    bound_complementarity_max(S.xu)});
+      n.lam_max = std::max({n.lam_max, S.xl.lam.maxCoeff(), S.xu.lam.maxCoeff()});
+    }
+    if (has_input) {
+      S.grad_u.noalias() = st.R * S.u;
+      S.grad_u += st.r;
+      bound_residual(S.ul, S.u, -1.0);
+      bound_residual(S.uu, S.u, 1.0);
+      S.grad_u += S.uu.lam - S.ul.lam;
+      n.primal = std::max({n.primal, inf_norm(S.ul.r), inf_norm(S.uu.r)});
+      comp_sum += bound_complementarity_sum(S.ul) + bound_complementarity_sum(S.uu);
+      lam_sum += S.ul.lam.sum() + S.uu.lam.sum();
+      n.complementarity = std::max({n.complementarity, bound_complementarity_max(S.ul),
+                                    bound_complementarity_max(S.uu)});
+      n.lam_max = std::max({n.lam_max, S.ul.lam.maxCoeff(), S.uu.lam.maxCoeff()});
+    }
+    const int ng = st.num_general();
+    if (ng > 0) {
+      S.r_g.noalias() = st.G * S.x;
+      if (has_input) S.r_g.noalias() += st.D * S.u;
+      S.r_g += S.t - S.s - st.g;
+      S.grad_x.noalias() += st.G.transpose() * S.lam;
+      if (has_input) S.grad_u.noalias() += st.D.transpose() * S.lam;
+      S.r_w = S.soft_mask.cwiseProduct(st.soft - S.lam - S.lam_s);
+      n.primal = std::max(n.primal, inf_norm(S.r_g));
+      n.stationarity = std::max(n.stationarity, inf_norm(S.r_w));
+      comp_sum += S.t.dot(S.lam) + S.s.dot(S.lam_s);
+      lam_sum += S.lam.sum() + S.lam_s.sum();
+      n.complementarity = std::max({n.complementarity, S.t.cwiseProduct(S.lam).maxCoeff(),
+                                    S.s.cwiseProduct(S.lam_s).maxCoeff()});
+      n.lam_max = std::max({n.lam_max, S.lam.maxCoeff(), S.lam_s.maxCoeff()});
+    }
+    if (k == N_ && terminal_.active) {
+      const StateVector e = S.x - qp.terminal.center;
+      terminal_.grad.noalias() = 2.0 * (qp.terminal.P * e);
+      terminal_.r = 0.5 * e.dot(terminal_.grad) - qp.terminal.level + terminal_.t;
+      S.grad_x += terminal_.lam * terminal_.grad;
+      n.primal = std::max(n.primal, std::abs(terminal_.r));
+      comp_sum += terminal_.t * terminal_.lam;
+      lam_sum += terminal_.lam;
+      n.complementarity = std::max(n.complementarity, terminal_.t * terminal_.lam);
+      n.lam_max = std::max(n.lam_max, terminal_.lam);
+    }
+    if (has_input) {
+      S.r_dyn.noalias() = st.A * S.x;
+      S.r_dyn.noalias() += st.B * S.u;
+      S.r_dyn += st.b - stages_[k + 1].x;
+      n.primal = std::max(n.primal, inf_norm(S.r_dyn));
+      if (S.nu.size() > 0) {
+        S.r_eq.noalias() = st.E * S.u;
+        S.r_eq -= st.e;
+        n.primal = std::max(n.primal, inf_norm(S.r_eq));
+      }
+      n.multiplier_max = std::max(n.multiplier_max, inf_norm(S.pi));
+      if (S.nu.size() > 0) n.multiplier_max = std::max(n.multiplier_max, inf_norm(S.nu));
+      InputVector su = S.grad_u;
+      su.noalias() += st.B.transpose() * S.pi;
+      if (S.nu.size() > 0) su.noalias() += st.E.transpose() * S.nu;
+      n.stationarity = std::max(n.stationarity, inf_norm(su));
+    }
+    if (k >= 1) {
+      StateVector sx = S.grad_x - stages_[k - 1].pi;
+      if (has_input) sx.noalias() += st.A.transpose() * S.pi;
+      n.stationarity = std::max(n.stationarity, inf_norm(sx));
+    }
+  }
+  n.mu = num_inequalities_ > 0 ? comp_sum / num_inequalities_ : 0.0;
+  n.lam_mean = num_inequalities_ > 0 ? lam_sum / num_inequalities_ : 0.0;
+  n.multiplier_max = std::max(n.multiplier_max, n.lam_max);
+  return n;
+}
+
+bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
+  // Condensed barrier weights of the general rows (effective weight for soft rows).
+  for (int k = 0; k <= N_; ++k) {
+    StageWork& S = stages_[k];
+    for (int i = 0; i < S.t.size(); ++i) {
+      if (S.soft_mask(i) > 0.0) {
+        const bool on = S.lam(i) > 0.0 && S.lam_s(i) > 0.0;  // off only for the LQR start
+        S.d_eff(i) = on ? 1.0 / (S.t(i) / S.lam(i) + S.s(i) / S.lam_s(i)) : 0.0;
+      } else {
+        S.d_eff(i) = S.lam(i) / S.t(i);
+      }
+    }
+  }
+
+  // Terminal stage: P_N = Q_N + barrier terms (+ 2 lam_T P + (lam_T / t_T) grad grad').
+  {
+    const ocp::Stage& st = qp.stages[N_];
+    StageWork& SN = stages_[N_];
+    SN.P = st.Q;
+    SN.P.diagonal() += bound_weight(SN.xl) + bound_weight(SN.xu);
+    for (int i = 0; i < SN.t.size(); ++i) {
+      const StateVector gi = st.G.row(i).transpose();
+      SN.P.noalias() += (SN.d_eff(i) * gi) * gi.transpose();
+    }
+    if (terminal_.active) {
+      SN.P += (2.0 * terminal_.lam) * qp.terminal.P;
+      SN.P.noalias() +=
+          ((terminal_.lam / terminal_.t) * terminal_.grad) * terminal_.grad.transpose();
+    }
+  }
+
+  for (int k = N_ - 1; k >= 0; --k) {
+    const ocp::Stage& st = qp.stages[k];
+    StageWork& S = stages_[k];
+    const StateMatrix& Pn = stages_[k + 1].P;
+    const CrossMatrix BP = st.B.transpose() * Pn;
+    InputSquare Hu = st.R;
+    Hu.noalias() += BP * st.B;
+    Hu.diagonal() += bound_weight(S.ul) + bound_weight(S.uu);
+    for (int i = 0; i < S.t.size(); ++i) {
+      const InputVector di = st.D.row(i).transpose();
+      Hu.noalias() += (S.d_eff(i) * di) * di.transpose();
+    }
+    if (!Hu.allFinite()) return false;
+    Eigen::LLT<InputSquare> llt(Hu);
+    if (llt.info() != Eigen::Success) {
+      // Rounding can cost a positive definite R + B'PB (condition 1e16 near convergence) its
+      // last pivot: retry once with a relative shift; an indefinite R still fails.
+      Hu.diagonal().array() += 1e-12 * Hu.diagonal().cwiseAbs().maxCoeff();
+      llt.compute(Hu);
+      if (llt.info() != Eigen::Success) return false;
+    }
+
+    const int ne = static_cast<int>(S.nu.size());
+    if (ne > 0) {
+      // Null-space elimination of E du = e_rhs: du = Yb R^-T e_rhs + Zb v, with v minimising
+      // the stage's quadratic over the null space of E (reduced Hessian Zb' Hu Zb). Exact
+      // (E Zb = 0 to rounding) and free of the cancellation of the Schur form E Hu^-1 E'.
+      const int nz = kInputs - ne;
+      S.W.setZero();
+      if (nz > 0) {
+        const NullMatrix HZ = Hu * S.Zb;
+        const ReducedSquare Hr = S.Zb.transpose() * HZ;
+        Eigen::LLT<ReducedSquare> llt_r(Hr);
+        if (llt_r.info() != Eigen::Success) return false;
+        const NullMatrix ZHr = S.Zb * llt_r.solve(ReducedSquare::Identity(nz, nz));
+        S.W.noalias() = -ZHr * S.Zb.transpose();
+      }
+      const InputEqMatrix Yr = S.Yb * S.RinvT;
+      S.Z = Yr;
+      S.Z.noalias() += S.W * (Hu * Yr);
+    } else {
+      S.W = -llt.solve(InputSquare::Identity());
+    }
+
+    if (k >= 1) {
+      S.M.noalias() = BP * st.A;
+      for (int i = 0; i < S.t.size(); ++i) {
+        const InputVector di = st.D.row(i).transpose();
+        S.M.noalias() += (S.d_eff(i) * di) * st.G.row(i);
+      }
+      S.K.noalias() = S.W * S.M;
+      // P = [I; K]' H_k [I; K] + (A + B K)' P_{k+1} (A + B K): a sum of PSD terms, which
+      // (unlike Q + A'PA + M'K) stays PSD under rounding when barrier weights reach 1e16.
+      StateMatrix Acl = st.A;
+      Acl.noalias() += st.B * S.K;
+      const StateMatrix PAcl = Pn * Acl;
+      InputSquare Rt = st.R;
+      Rt.diagonal() += bound_weight(S.ul) + bound_weight(S.uu);
+      const CrossMatrix RK = Rt * S.K;
+      S.P = st.Q;
+      S.P.diagonal() += bound_weight(S.xl) + bound_weight(S.xu);
+      S.P.noalias() += S.K.transpose() * RK;
+      S.P.noalias() += Acl.transpose() * PAcl;
+      for (int i = 0; i < S.t.size(); ++i) {
+        StateVector ci = st.G.row(i).transpose();
+        ci.noalias() += S.K.transpose() * st.D.row(i).transpose();
+        S.P.noalias() += (S.d_eff(i) * ci) * ci.transpose();
+      }
+      S.P = 0.5 * (S.P + S.P.transpose()).eval();
+      if (!S.P.allFinite()) return false;
+    } else {
+      S.M.setZero();
+      S.K.setZero();
+    }
+  }
+  return true;
+}
+
+void RiccatiIpm::build_rhs(const ocp::OcpQp& qp, double sigma_mu) {
+  // Right-hand sides of the condensed system: the stage gradients q_hat, r_hat (with the
+  // barrier terms folded in) and the dynamics and equality residuals.
+  for (int k = 0; k <= N_; ++k) {
+    const ocp::Stage& st = qp.stages[k];
+    StageWork& S = stages_[k];
+    bound_beta(S.xl, sigma_mu);
+    bound_beta(S.xu, sigma_mu);
+    bound_beta(S.ul, sigma_mu);
+    bound_beta(S.uu, sigma_mu);
+    const int ng = static_cast<int>(S.t.size());
+    for (int i = 0; i < ng; ++i) {
+      const double rc = S.lam(i) * S.t(i) + S.corr(i) - sigma_mu;
+      S.beta_g(i) = (S.lam(i) * S.r_g(i) - rc) / S.t(i);
+      if (S.soft_mask(i) > 0.0) {
+        const double dg = S.lam(i) / S.t(i), dsv = S.lam_s(i) / S.s(i);
+        S.beta_s(i) = -(S.lam_s(i) * S.s(i) + S.corr_s(i) - sigma_mu) / S.s(i);
+        S.beta_eff(i) = S.d_eff(i) > 0.0
+                            ? (S.beta_g(i) * dsv - dg * (S.beta_s(i) - S.r_w(i))) / (dg + dsv)
+                            : 0.0;
+      } else {
+        S.beta_s(i) = 0.0;
+        S.beta_eff(i) = S.beta_g(i);
+      }
+    }
+    S.rhs_x = S.grad_x + S.xu.beta - S.xl.beta;
+    if (ng > 0) S.rhs_x.noalias() += st.G.transpose() * S.beta_eff;
+    if (k < N_) {
+      S.rhs_u = S.grad_u + S.uu.beta - S.ul.beta;
+      if (ng > 0) S.rhs_u.noalias() += st.D.transpose() * S.beta_eff;
+      S.rhs_dyn = S.r_dyn;
+      S.rhs_eq = S.r_eq;
+    }
+  }
+  if (terminal_.active) {
+    const double rc = terminal_.lam * terminal_.t + terminal_.corr - sigma_mu;
+    terminal_.beta = (terminal_.lam * terminal_.r - rc) / terminal_.t;
+    stages_[N_].rhs_x += terminal_.beta * terminal_.grad;
+  }
+}
+
+void RiccatiIpm::apply_hessian(const ocp::OcpQp& qp, int k, StateVector& hx,
+                               InputVector& hu) const {
+  const ocp::Stage& st = qp.stages[k];
+  const StageWork& S = stages_[k];
+  hx.noalias() = st.Q * S.dx;
+  hx += (bound_weight(S.xl) + bound_weight(S.xu)).cwiseProduct(S.dx);
+  const int ng = static_cast<int>(S.t.size());
+  if (k < N_) {
+    hu.noalias() = st.R * S.du;
+    hu += (bound_weight(S.ul) + bound_weight(S.uu)).cwiseProduct(S.du);
+  } else {
+    hu.setZero();
+  }
+  if (ng > 0) {
+    ocp::GeneralVector adz = st.G * S.dx;
+    if (k < N_) adz.noalias() += st.D * S.du;
+    adz = adz.cwiseProduct(S.d_eff);
+    hx.noalias() += st.G.transpose() * adz;
+    if (k < N_) hu.noalias() += st.D.transpose() * adz;
+  }
+  if (k == N_ && terminal_.active) {
+    hx.noalias() += (2.0 * terminal_.lam) * (qp.terminal.P * S.dx);
+    hx += (terminal_.lam / terminal_.t * terminal_.grad.dot(S.dx)) * terminal_.grad;
+  }
+}
+
+void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp) {
+  // Backward vector pass.
+  stages_[N_].p = stages_[N_].rhs_x;
+  for (int k = N_ - 1; k >= 0; --k) {
+    const ocp::Stage& st = qp.stages[k];
+    StageWork& S = stages_[k];
+    const StageWork& Sn = stages_[k + 1];
+    StateVector v = Sn.p;
+    v.noalias() += Sn.P * S.rhs_dyn;
+    S.gk = S.rhs_u;
+    S.gk.noalias() += st.B.transpose() * v;
+    S.kff.noalias() = S.W * S.gk;
+    if (S.nu.size() > 0) S.kff.noalias() -= S.Z * S.rhs_eq;  // E du = -rhs_eq
+    if (k >= 1) {
+      S.p = S.rhs_x;
+      S.p.noalias() += st.A.transpose() * v;
+      S.p.noalias() += S.M.transpose() * S.kff;
+    }
+  }
+  // Forward pass: dx_0 = 0 (x_0 = x0 always holds); pi_k = P_{k+1} dx_{k+1} + p_{k+1}.
+  stages_[0].dx.setZero();
+  for (int k = 0; k < N_; ++k) {
+    const ocp::Stage& st = qp.stages[k];
+    StageWork& S = stages_[k];
+    StageWork& Sn = stages_[k + 1];
+    S.du = S.kff;
+    if (k >= 1) S.du.noalias() += S.K * S.dx;
+    Sn.dx = S.rhs_dyn;
+    Sn.dx.noalias() += st.A * S.dx;
+    Sn.dx.noalias() += st.B * S.du;
+    S.pi_lin = Sn.p;
+    S.pi_lin.noalias() += Sn.P * Sn.dx;
+  }
+  stages_[N_].du.setZero();
+  // nu from the stage's u-stationarity (least squares on range(E')).
+  for (int k = 0; k < N_; ++k) {
+    StageWork& S = stages_[k];
+    if (S.nu.size() == 0) continue;
+    StateVector hx;
+    InputVector hu;
+    apply_hessian(qp, k, hx, hu);
+    hu += S.rhs_u;
+    hu.noalias() += qp.stages[k].B.transpose() * S.pi_lin;
+    S.nu_lin.noalias() = -S.Rinv * (S.Yb.transpose() * hu);
+  }
+}
+
+double RiccatiIpm::condensed_residual(const ocp::OcpQp& qp) {
+  // In place: rhs := rhs + K z for the current solution z = (dx, du, pi_lin, nu_lin).
+  double res = 0.0;
+  for (int k = 0; k <= N_; ++k) {
+    const ocp::Stage& st = qp.stages[k];
+    StageWork& S = stages_[k];
+    StateVector hx;
+    InputVector hu;
+    apply_hessian(qp, k, hx, hu);
+    if (k >= 1) {
+      S.rhs_x += hx - stages_[k - 1].pi_lin;
+      if (k < N_) S.rhs_x.noalias() += st.A.transpose() * S.pi_lin;
+      res = std::max(res, inf_norm(S.rhs_x));
+    }
+    if (k < N_) {
+      S.rhs_u += hu;
+      S.rhs_u.noalias() += st.B.transpose() * S.pi_lin;
+      if (S.nu.size() > 0) {
+        S.rhs_u.noalias() += st.E.transpose() * S.nu_lin;
+        S.rhs_eq.noalias() += st.E * S.du;
+        res = std::max(res, inf_norm(S.rhs_eq));
+      }
+      S.rhs_dyn.noalias() += st.A * S.dx;
+      S.rhs_dyn.noalias() += st.B * S.du;
+      S.rhs_dyn -= stages_[k + 1].dx;
+      res = std::max({res, inf_norm(S.rhs_u), inf_norm(S.rhs_dyn)});
+    }
+  }
+  return res;
+}
+
+void RiccatiIpm::recover_inequalities(const ocp::OcpQp& qp) {
+  for (int k = 0; k <= N_; ++k) {
+    const ocp::Stage& st = qp.stages[k];
+    StageWork& S = stages_[k];
+    bound_recover(S.xl, S.dx, -1.0);
+    bound_recover(S.xu, S.dx, 1.0);
+    bound_recover(S.ul, S.du, -1.0);
+    bound_recover(S.uu, S.du, 1.0);
+    const int ng = static_cast<int>(S.t.size());
+    if (ng == 0) continue;
+    ocp::GeneralVector adz = st.G * S.dx;
+    if (k < N_) adz.noalias() += st.D * S.du;
+    for (int i = 0; i < ng; ++i) {
+      const double dg = S.lam(i) / S.t(i);
+      if (S.soft_mask(i) > 0.0) {
+        const double dsv = S.lam_s(i) / S.s(i);
+        S.ds(i) = S.d_eff(i) > 0.0
+                      ? (dg * adz(i) + S.beta_g(i) + S.beta_s(i) - S.r_w(i)) / (dg + dsv)
+                      : 0.0;
+        S.dt(i) = -S.r_g(i) - adz(i) + S.ds(i);
+        S.dlam(i) = dg * (adz(i) - S.ds(i)) + S.beta_g(i);
+        S.dlam_s(i) = S.r_w(i) - S.dlam(i);  // keeps w - lam - lam_s linear-exact
+      } else {
+        S.ds(i) = 0.0;
+        S.dlam_s(i) = 0.0;
+        S.dt(i) = -S.r_g(i) - adz(i);
+        S.dlam(i) = dg * adz(i) + S.beta_g(i);
+      }
+    }
+  }
+  if (terminal_.active) {
+    const double adz = terminal_.grad.dot(stages_[N_].dx);
+    terminal_.dt = -terminal_.r - adz;
+    terminal_.dlam = terminal_.lam / terminal_.t * adz + terminal_.beta;
+  }
+}
+
+void RiccatiIpm::solve_newton(const ocp::OcpQp& qp, double sigma_mu, int refinement_passes) {
+  build_rhs(qp, sigma_mu);
+  riccati_solve(qp);
+  // Iterative refinement on the condensed system (the Riccati solve is linear in its
+  // right-hand side): near convergence lam / t reaches 1e10 and one pass leaves residuals of
+  // eps * cond; each pass solves K dz = -residual with the same factors and adds dz.
+  if (refinement_passes > 0) {
+    const double target = 1e-2 * settings_.tolerance * scale_iter_;
+    double res = condensed_residual(qp);
+    if (res > target) {
+      for (int k = 0; k <= N_; ++k) {
+        StageWork& S = stages_[k];
+        S.acc_dx = S.dx;
+        S.acc_du = S.du;
+        S.acc_pi = S.pi_lin;
+        S.acc_nu = S.nu_lin;
+      }
+      for (int pass = 0; pass < refinement_passes && res > target; ++pass) {
+        riccati_solve(qp);
+        for (int k = 0; k <= N_; ++k) {
+          StageWork& S = stages_[k];
+          S.acc_dx += S.dx;
+          S.acc_du += S.du;
+          S.acc_pi += S.pi_lin;
+          S.acc_nu += S.nu_lin;
+        }
+        res = condensed_residual(qp);
+      }
+      for (int k = 0; k <= N_; ++k) {
+        StageWork& S = stages_[k];
+        S.dx = S.acc_dx;
+        S.du = S.acc_du;
+        S.pi_lin = S.acc_pi;
+        S.nu_lin = S.acc_nu;
+      }
+    }
+  }
+  recover_inequalities(qp);
+}
+
+double RiccatiIpm::max_step() const {
+  double alpha = 1e300;
+  for (int k = 0; k <= N_; ++k) {
+    const StageWork& S = stages_[k];
+    alpha = bound_step(S.xl, alpha);
+    alpha = bound_step(S.xu, alpha);
+    alpha = bound_step(S.ul, alpha);
+    alpha = bound_step(S.uu, alpha);
+    alpha = step_to_boundary(S.t, S.dt, alpha);
+    alpha = step_to_boundary(S.lam, S.dlam, alpha);
+    alpha = step_to_boundary(S.s, S.ds, alpha);  // hard rows: s = ds = 0
+    alpha = step_to_boundary(S.lam_s, S.dlam_s, alpha);
+  }
+  if (terminal_.active) {
+    if (terminal_.dt < 0.0) alpha = std::min(alpha, -terminal_.t / terminal_.dt);
+    if (terminal_.dlam < 0.0) alpha = std::min(alpha, -terminal_.lam / terminal_.dlam);
+  }
+  return alpha;
+}
+
+double RiccatiIpm::mu_after(double alpha) const {
+  double sum = 0.0;
+  for (int k = 0; k <= N_; ++k) {
+    const StageWork& S = stages_[k];
+    sum += bound_mu_sum(S.xl, alpha) + bound_mu_sum(S.xu, alpha) + bound_mu_sum(S.ul, alpha) +
+           bound_mu_sum(S.uu, alpha);
+    sum += (S.t + alpha * S.dt).dot(S.lam + alpha * S.dlam);
+    sum += (S.s + alpha * S.ds).dot(S.lam_s + alpha * S.dlam_s);
+  }
+  if (terminal_.active) {
+    sum += (terminal_.t + alpha * terminal_.dt) * (terminal_.lam + alpha * terminal_.dlam);
+  }
+  return num_inequalities_ > 0 ? sum / num_inequalities_ : 0.0;
+}
+
+void RiccatiIpm::store_corrector_terms() {
+  for (int k = 0; k <= N_; ++k) {
+    StageWork& S = stages_[k];
+    bound_store_corrector(S.xl);
+    bound_store_corrector(S.xu);
+    bound_store_corrector(S.ul);
+    bound_store_corrector(S.uu);
+    S.corr = S.dt.cwiseProduct(S.dlam);
+    S.corr_s = S.ds.cwiseProduct(S.dlam_s);
+  }
+  terminal_.corr = terminal_.dt * terminal_.dlam;
+}
+
+void RiccatiIpm::take_step(double alpha) {
+  for (int k = 0; k <= N_; ++k) {
+    StageWork& S = stages_[k];
+    if (k >= 1) S.x += alpha * S.dx;
+    if (k < N_) {
+      S.u += alpha * S.du;
+      S.pi += alpha * (S.pi_lin - S.pi);
+      if (S.nu.size() > 0) S.nu += alpha * (S.nu_lin - S.nu);
+    }
+    bound_step_take(S.xl, alpha);
+    bound_step_take(S.xu, alpha);
+    bound_step_take(S.ul, alpha);
+    bound_step_take(S.uu, alpha);
+    S.t += alpha * S.dt;
+    S.lam += alpha * S.dlam;
+    S.s += alpha * S.ds;
+    S.lam_s += alpha * S.dlam_s;
+    // Reset the second-order terms for the next predictor.
+    S.xl.corr.setZero();
+    S.xu.corr.setZero();
+    S.ul.corr.setZero();
+    S.uu.corr.setZero();
+    S.corr.setZero();
+    S.corr_s.setZero();
+  }
+  terminal_.t += alpha * terminal_.dt;
+  terminal_.lam += alpha * terminal_.dlam;
+  terminal_.corr = 0.0;
+}
+
+void RiccatiIpm::write_solution(const ocp::OcpQp& qp, ocp::OcpSolution& sol) const {
+  // Every field is assigned below; resize_like only when the outer sizes differ.
+  const auto n1 = static_cast<std::size_t>(N_ + 1), n0 = static_cast<std::size_t>(N_);
+  if (sol.x.size() != n1 || sol.u.size() != n0 || sol.s.size() != n1 || sol.pi.size() != n0 ||
+      sol.mu_x_lb.size() != n1 || sol.mu_x_ub.size() != n1 || sol.mu_u_lb.size() != n0 ||
+      sol.mu_u_ub.size() != n0 || sol.mu_g.size() != n1 || sol.mu_s.size() != n1 ||
+      sol.nu.size() != n0) {
+    sol.resize_like(qp);
+  }
+  for (int k = 0; k <= N_; ++k) {
+    const ocp::Stage& st = qp.stages[k];
+    const StageWork& S = stages_[k];
+    sol.x[k] = S.x;
+    sol.s[k] = S.s.cwiseProduct(S.soft_mask);
+    sol.mu_g[k] = S.lam;
+    sol.mu_s[k] = S.lam_s.cwiseProduct(S.soft_mask);
+    if (k >= 1) {
+      sol.mu_x_lb[k] = S.xl.lam.cwiseProduct(S.xl.mask);
+      sol.mu_x_ub[k] = S.xu.lam.cwiseProduct(S.xu.mask);
+    } else {
+      sol.mu_x_lb[k].setZero();
+      sol.mu_x_ub[k].setZero();
+    }
+    if (k < N_) {
+      sol.u[k] = S.u;
+      sol.pi[k] = S.pi;
+      sol.mu_u_lb[k] = S.ul.lam.cwiseProduct(S.ul.mask);
+      sol.mu_u_ub[k] = S.uu.lam.cwiseProduct(S.uu.mask);
+      sol.nu[k] = S.nu;
+    }
+    (void)st;
+  }
+  // Stationarity at x_0 defines lam0 (multiplier of x0 - x_0).
+  StateVector lam0 = stages_[0].grad_x;
+  if (N_ > 0) lam0.noalias() += qp.stages[0].A.transpose() * stages_[0].pi;
+  sol.lam0 = lam0;
+  sol.mu_terminal = terminal_.active ? terminal_.lam : 0.0;
+}
+
+SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start,
+                              ocp::OcpSolution& solution) {
+  const auto t_start = std::chrono::steady_clock::now();
+  SolveResult result;
+  const auto finish = [&](SolveStatus status, const char* detail) {
+    result.status = status;
+    result.detail = detail;
+    result.residuals = ocp::kkt_residuals(qp, solution);
+    result.objective = ocp::objective(qp, solution);
+    result.solve_time_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start)
+            .count();
+    return result;
+  };
+
+  const std::string problem = ocp::validate(qp);
+  if (!problem.empty()) {
+    result.status = SolveStatus::kInvalidProblem;
+    result.detail = problem;
+    if (qp.horizon >= 0 && static_cast<int>(qp.stages.size()) >= qp.horizon + 1) {
+      solution.resize_like(qp);
+    }
+    result.solve_time_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start)
+            .count();
+    return result;
+  }
+
+  load_data(qp);
+  if (!equality_rank_ok_) {
+    initialize(qp, nullptr);
+    compute_residuals(qp);
+    write_solution(qp, solution);
+    return finish(SolveStatus::kNumericalError, "E rank-deficient");
+  }
+  const bool use_warm =
+      settings_.warm_start && warm_start != nullptr && warm_start_matches(qp, *warm_start);
+  initialize(qp, use_warm ? warm_start : nullptr);
+  // A hard row at k = 0 without input terms only tests the fixed x0.
+  {
+    const ocp::Stage& st = qp.stages[0];
+    for (int i = 0; i < st.num_general(); ++i) {
+      if (st.soft(i) > 0.0 || !st.D.row(i).isZero()) continue;
+      if (st.G.row(i).dot(qp.x0) - st.g(i) > settings_.tolerance * scale_primal_) {
+        compute_residuals(qp);
+        write_solution(qp, solution);
+        return finish(SolveStatus::kInfeasible, "x0 violates a row");
+      }
+    }
+  }
+
+  const double tol = settings_.tolerance;
+  const double divergence = options_.divergence_threshold * (1.0 + scale_dual_);
+  int stalled = 0, best_iteration = -1;
+  double best_merit = std::numeric_limits<double>::infinity();
+  for (int it = 0;; ++it) {
+    result.iterations = it;
+    const Norms n = compute_residuals(qp);
+    if (!std::isfinite(n.stationarity + n.primal + n.complementarity + n.lam_max)) {
+      if (best_iteration < 0) write_solution(qp, solution);
+      return finish(SolveStatus::kNumericalError, "NaN in iterate");
+    }
+    // Dual residuals are relative to the cost gradients and the multipliers (as in Ipopt's
+    // s_d and the test library's residual_scale): their rounding floor scales with them.
+    // Complementarity is relative to the mean multiplier (Ipopt's s_c): it bounds the slack of
+    // weakly active constraints, which one large multiplier elsewhere must not loosen.
+    scale_iter_ = std::max(scale_dual_, n.multiplier_max);
+    const double scale_comp = std::max(scale_dual_, n.lam_mean);
+    if (n.stationarity <= tol * scale_iter_ && n.primal <= tol * scale_primal_ &&
+        n.complementarity <= tol * scale_comp) {
+      write_solution(qp, solution);
+      return finish(SolveStatus::kSolved, "converged");
+    }
+    if (n.lam_max > divergence && n.primal > tol * scale_primal_) {
+      write_solution(qp, solution);
+      return finish(SolveStatus::kInfeasible, "dual diverged");
+    }
+    // Keep the best iterate (largest residual relative to its tolerance): when the barrier
+    // weights outgrow double precision the iterates can get worse, and any non-solved exit
+    // below returns the best one seen.
+    const double merit = std::max({n.stationarity / (tol * scale_iter_),
+                                   n.primal / (tol * scale_primal_),
+                                   n.complementarity / (tol * scale_comp)});
+    if (merit < best_merit) {
+      best_merit = merit;
+      best_iteration = it;
+      write_solution(qp, solution);
+    }
+    if (it >= settings_.max_iterations) {
+      return finish(SolveStatus::kIterationLimit, "max iterations");
+    }
+    if (it - best_iteration >= kNoProgressIterations) {
+      return finish(SolveStatus::kIterationLimit, "no progress");
+    }
+    if (!factorize(qp)) {
+      return finish(SolveStatus::kNumericalError, "not pos. def.");
+    }
+    if (num_inequalities_ == 0) {
+      solve_newton(qp, 0.0, kRefinementPasses);
+      take_step(1.0);
+      continue;
+    }
+    // Mehrotra predictor (affine scaling, sigma = 0) ...
+    solve_newton(qp, 0.0, 0);
+    const double alpha_aff = std::min(1.0, max_step());
+    const double mu_aff = mu_after(alpha_aff);
+    const double sigma = std::clamp(std::pow(mu_aff / n.mu, 3.0), 0.0, 1.0);
+    // ... and corrector with the same factorisation.
+    // The centring target never goes below what the tolerance needs: a smaller mu only
+    // makes the barrier weights lam / t (and the Riccati factors) worse conditioned.
+    const double sigma_mu = std::max(sigma * n.mu, 0.1 * tol * scale_comp);
+    store_corrector_terms();
+    solve_newton(qp, sigma_mu, kRefinementPasses);
+    const double alpha = std::min(1.0, options_.fraction_to_boundary * max_step());
+    take_step(alpha);
+    // No progress for several iterations: blocked by constraints that cannot hold.
+    stalled = alpha < 1e-10 ? stalled + 1 : 0;
+    if (stalled >= 3) {
+      return finish(n.primal > tol * scale_primal_ ? SolveStatus::kInfeasible
+                                                   : SolveStatus::kNumericalError,
+                    "step stalled");
+    }
+  }
+}
+
+bool RiccatiIpm::warm_start_matches(const ocp::OcpQp& qp, const ocp::OcpSolution& ws) const {
+  const int N = qp.horizon;
+  const auto n1 = static_cast<std::size_t>(N + 1), n0 = static_cast<std::size_t>(N);
+  if (ws.x.size() != n1 || ws.u.size() != n0 || ws.s.size() != n1) return false;
+  if (options_.warm_start_duals &&
+      (ws.pi.size() != n0 || ws.mu_x_lb.size() != n1 || ws.mu_x_ub.size() != n1 ||
+       ws.mu_u_lb.size() != n0 || ws.mu_u_ub.size() != n0 || ws.mu_g.size() != n1 ||
+       ws.nu.size() != n0)) {
+    return false;
+  }
+  for (int k = 0; k <= N; ++k) {
+    const int ng = qp.stages[k].num_general();
+    if (ws.s[k].size() != ng || !ws.x[k].allFinite() || !ws.s[k].allFinite()) return false;
+    if (k < N && !ws.u[k].allFinite()) return false;
+    if (options_.warm_start_duals) {
+      if (ws.mu_g[k].size() != ng) return false;
+      if (k < N && ws.nu[k].size() != qp.stages[k].num_equality()) return false;
+      if (k < N && !ws.pi[k].allFinite()) return false;
+      if (k < N && !ws.nu[k].allFinite()) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace quadmpc::solvers::QUADMPC_RICCATI_NS

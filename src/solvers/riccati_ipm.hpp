@@ -1,0 +1,139 @@
+#pragma once
+// Internals of the riccati backend: the interior point method and its preallocated workspace.
+//
+// The namespace is a macro so that a test can compile this implementation a second time into
+// its own translation unit (with EIGEN_RUNTIME_NO_MALLOC) without clashing with the library.
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "quadmpc/ocp/ocp_qp.hpp"
+#include "quadmpc/solvers/qp_solver.hpp"
+#include "quadmpc/solvers/riccati_solver.hpp"
+
+#ifndef QUADMPC_RICCATI_NS
+#define QUADMPC_RICCATI_NS riccati_internal
+#endif
+
+namespace quadmpc::solvers::QUADMPC_RICCATI_NS {
+
+using InputSquare = Eigen::Matrix<double, kInputs, kInputs>;
+using CrossMatrix = Eigen::Matrix<double, kInputs, kStates>;  ///< u-x blocks (S, M, K)
+using EqInputMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, kInputs, 0, ocp::kMaxEquality, kInputs>;  ///< ne x nu
+using InputEqMatrix =
+    Eigen::Matrix<double, kInputs, Eigen::Dynamic, 0, kInputs, ocp::kMaxEquality>;  ///< nu x ne
+using NullMatrix =
+    Eigen::Matrix<double, kInputs, Eigen::Dynamic, 0, kInputs, kInputs>;  ///< nu x (nu - ne)
+using ReducedSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kInputs, kInputs>;
+using EqSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, ocp::kMaxEquality,
+                               ocp::kMaxEquality>;  ///< ne x ne
+
+/// A set of simple bounds sgn * (z - bound) <= 0 written as sgn * (z - bound) + t = 0, t >= 0,
+/// with multiplier lam >= 0. Infinite bounds are masked out (mask 0, t 1, lam 0, bound 0).
+template <int n>
+struct BoundBlock {
+  using Vec = Eigen::Matrix<double, n, 1>;
+  Vec bound, mask, t, lam;  // data and iterate
+  Vec r;                    // primal residual sgn * (z - bound) + t
+  Vec beta, dt, dlam;       // Newton: dlam = (lam / t) * sgn * dz + beta
+  Vec corr;                 // Mehrotra second-order term dt_aff * dlam_aff
+};
+
+/// Per-stage iterates, residuals, Riccati factors and directions (allocated once).
+struct StageWork {
+  // Primal-dual iterate.
+  StateVector x, pi;  // pi: multiplier of x_{k+1} = A x_k + B u_k + b_k
+  InputVector u;
+  ocp::EqualityVector nu;
+  BoundBlock<kStates> xl, xu;  // sgn -1 (lower), +1 (upper)
+  BoundBlock<kInputs> ul, uu;
+  // General rows G x + D u - s - g + t = 0; soft rows also have s >= 0 with multiplier lam_s.
+  ocp::GeneralVector t, lam, s, lam_s, soft_mask;
+  // Residuals.
+  ocp::GeneralVector r_g, r_w;   // row residual, slack stationarity w - lam - lam_s (soft)
+  StateVector r_dyn;             // A x + B u + b - x_{k+1}
+  ocp::EqualityVector r_eq;      // E u - e
+  StateVector grad_x;            // Lagrangian gradient without the pi and nu terms
+  InputVector grad_u;
+  // Newton system (condensed barrier terms and Riccati factors).
+  ocp::GeneralVector d_eff, beta_eff, beta_g, beta_s, corr, corr_s;
+  ocp::GeneralVector dt, dlam, ds, dlam_s;
+  StateMatrix P;  // cost-to-go Hessian of stage k
+  StateVector p;
+  CrossMatrix M, K;
+  InputSquare W;  // kff = W g + Z e_rhs
+  InputVector kff, gk;
+  // Right-hand side of the condensed system (q_hat, r_hat, dynamics, equality residuals).
+  StateVector rhs_x, rhs_dyn;
+  InputVector rhs_u;
+  ocp::EqualityVector rhs_eq;
+  // Refinement: the accumulated direction.
+  StateVector acc_dx, acc_pi;
+  InputVector acc_du;
+  ocp::EqualityVector acc_nu;
+  InputEqMatrix Z;
+  InputEqMatrix Yb;    // orthonormal basis of range(E'), E' = Yb R
+  NullMatrix Zb;       // orthonormal basis of null(E)
+  EqSquare Rinv, RinvT;
+  // Directions.
+  StateVector dx, pi_lin;
+  InputVector du;
+  ocp::EqualityVector nu_lin;
+};
+
+/// Terminal ellipsoid h(x_N) = (x_N - c)'P(x_N - c) - level, as h + t = 0, t >= 0.
+struct TerminalWork {
+  bool active = false;
+  double t = 1.0, lam = 0.0, r = 0.0, beta = 0.0, dt = 0.0, dlam = 0.0, corr = 0.0;
+  StateVector grad = StateVector::Zero();  // 2 P (x_N - c)
+};
+
+/// The interior point method. One object per solver instance; reuse it across solves.
+class RiccatiIpm {
+ public:
+  RiccatiIpm(const SolverSettings& settings, const RiccatiOptions& options)
+      : settings_(settings), options_(options) {}
+
+  SolveResult solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start,
+                    ocp::OcpSolution& solution);
+
+ private:
+  struct Norms {
+    double stationarity = 0.0, primal = 0.0, complementarity = 0.0, mu = 0.0, lam_max = 0.0;
+    double multiplier_max = 0.0;  // over every multiplier, pi and nu included
+    double lam_mean = 0.0;        // mean inequality multiplier
+  };
+
+  bool warm_start_matches(const ocp::OcpQp& qp, const ocp::OcpSolution& ws) const;
+  void load_data(const ocp::OcpQp& qp);
+  void initialize(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start);
+  Norms compute_residuals(const ocp::OcpQp& qp);
+  double hard_violation(const ocp::OcpQp& qp) const;  // of the current primal, l1
+  bool factorize(const ocp::OcpQp& qp);  // false: R + B'PB or E H^-1 E' not positive definite
+  /// Newton direction for the centring target sigma_mu, with up to refinement_passes
+  /// passes of iterative refinement on the condensed system.
+  void solve_newton(const ocp::OcpQp& qp, double sigma_mu, int refinement_passes);
+  void build_rhs(const ocp::OcpQp& qp, double sigma_mu);
+  void riccati_solve(const ocp::OcpQp& qp);         // rhs_* -> dx, du, pi_lin, nu_lin
+  double condensed_residual(const ocp::OcpQp& qp);  // rhs_* += K z (in place), its norm
+  void apply_hessian(const ocp::OcpQp& qp, int k, StateVector& hx, InputVector& hu) const;
+  void recover_inequalities(const ocp::OcpQp& qp);
+  double max_step() const;
+  double mu_after(double alpha) const;
+  void store_corrector_terms();
+  void take_step(double alpha);
+  void write_solution(const ocp::OcpQp& qp, ocp::OcpSolution& solution) const;
+
+  SolverSettings settings_;
+  RiccatiOptions options_;
+  int N_ = 0;
+  int num_inequalities_ = 0;
+  bool equality_rank_ok_ = true;
+  double scale_dual_ = 1.0, scale_primal_ = 1.0;  // cost gradients; data of the constraints
+  double scale_iter_ = 1.0;  // scale_dual_ and the current multipliers
+  std::vector<StageWork> stages_;  // capacity: largest N + 1 seen
+  TerminalWork terminal_;
+};
+
+}  // namespace quadmpc::solvers::QUADMPC_RICCATI_NS
