@@ -8,6 +8,13 @@
 // rows, per-stage input equalities (eliminated exactly inside the stage's Riccati step) and
 // the quadratic terminal constraint (one scalar inequality of the same IPM). The workspace is
 // sized to the largest horizon seen; solve() does not allocate after the first call at a size.
+//
+// Termination (settings.tolerance = tol): stationarity <= tol * max(1, |q|, |r|, largest
+// multiplier); primal residuals <= tol * max(1, |x0|, |b|, |g|, |e|, finite bounds, level);
+// largest lam * slack <= tol * max(1, |q|, |r|, mean inequality multiplier). Multipliers beyond
+// divergence_threshold, a blocked step or a row violated by x0 give kInfeasible. Known limit:
+// the condensed (not square-root) Riccati factorisation loses accuracy once lam / slack passes
+// ~1e12; tolerances below ~1e-8 can then end in kIterationLimit with the best iterate.
 #include <memory>
 
 #include "quadmpc/solvers/qp_solver.hpp"
