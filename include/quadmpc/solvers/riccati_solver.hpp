@@ -24,7 +24,8 @@ namespace quadmpc::solvers {
 /// Algorithm knobs beyond the common SolverSettings (defaults are the tested ones).
 struct RiccatiOptions {
   /// With a warm start: take its multipliers too (floored into the interior), not only its
-  /// primal. Off by default: for this IPM the dual warm start measured no better.
+  /// primal. Measured on the shifted hover problem at N = 30: cold 7, primal-only 6, with
+  /// duals 5 iterations. Off by default (a stale active set's multipliers can also mislead).
   bool warm_start_duals = false;
   /// Cold start from the unconstrained LQ optimum (costs one Riccati pass); otherwise from a
   /// rollout of the smallest admissible inputs.
