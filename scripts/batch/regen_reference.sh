@@ -5,7 +5,8 @@
 # the same way and compares with `quadmpc compare`. Run this only when a change of behaviour is
 # intended (new default solver, a model fix), and say so in the commit.
 #
-#   scripts/batch/regen_reference.sh
+#   scripts/batch/regen_reference.sh            # every scenarios/*.yaml
+#   scripts/batch/regen_reference.sh NAME...    # only scenarios/NAME.yaml (a new scenario)
 #
 # Each run is cut to REFERENCE_DURATION seconds of flight (10 s: about 110 KB of log each; the
 # forest scenarios are in stage 1, constant_wind and aligned reach stage 2) and otherwise uses
@@ -17,7 +18,14 @@ duration=10  # keep equal to kReferenceDuration in tests/batch/test_reference.cp
 [ -x "$quadmpc" ] || { echo "regen_reference: no binary at $quadmpc (build first, or set QUADMPC)" >&2; exit 2; }
 
 ref=$root/tests/reference
-for scenario in "$root"/scenarios/*.yaml; do
+if [ $# -gt 0 ]; then
+  scenarios=()
+  for name in "$@"; do scenarios+=("$root/scenarios/$name.yaml"); done
+else
+  scenarios=("$root"/scenarios/*.yaml)
+fi
+for scenario in "${scenarios[@]}"; do
+  [ -f "$scenario" ] || { echo "regen_reference: no $scenario" >&2; exit 2; }
   name=$(basename "$scenario" .yaml)
   tmp=$ref/.tmp-$name
   rm -rf "$tmp"

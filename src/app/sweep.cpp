@@ -30,6 +30,7 @@ namespace {
 constexpr std::size_t kMaxRuns = 1'000'000;
 constexpr std::size_t kMaxStderrKept = 4000;  // bytes of a failed child's stderr kept in .error
 constexpr const char* kFormat = "quadmpc sweep 1";
+constexpr int kExitCannotStart = 126;  // 126, 127: the child could not become `quadmpc run`
 
 std::optional<std::uint64_t> parse_u64(std::string_view s) {
   std::uint64_t v = 0;
@@ -361,13 +362,23 @@ const std::vector<std::string>& sweep_wall_clock_columns() {
 std::string sweep_csv(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows) {
   std::string out;
   const auto columns = sweep_columns(axes);
-  for (std::size_t i = 0; i < columns.size(); ++i) out += (i ? "," : "") + csv::quote(columns[i]);
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    if (i) out += ',';
+    out += csv::quote(columns[i]);
+  }
   out += '\n';
+  auto add = [&out](const std::string& c) {
+    out += ',';
+    out += c;
+  };
   for (const auto& r : rows) {
-    out += r.id + "," + std::to_string(r.index);
-    for (const auto& v : r.axis_values) out += "," + csv::quote(v);
-    out += "," + std::to_string(r.seed) + (r.ok ? ",ok," : ",error,") + csv::quote(r.error);
-    for (const auto& m : sweep_metric_columns()) out += "," + (r.ok ? cell(metric(r.summary, m)) : std::string());
+    out += r.id;
+    add(std::to_string(r.index));
+    for (const auto& v : r.axis_values) add(csv::quote(v));
+    add(std::to_string(r.seed));
+    add(r.ok ? "ok" : "error");
+    add(csv::quote(r.error));
+    for (const auto& m : sweep_metric_columns()) add(r.ok ? cell(metric(r.summary, m)) : std::string());
     out += '\n';
   }
   return out;
@@ -394,15 +405,23 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepOptions& options,
     io::write_file_atomic(json_path, description.dump(2) + "\n");
   }
 
-  // Leftovers of an interrupted invocation: never kept.
-  for (const auto& entry : fs::directory_iterator(runs_dir))
-    if (entry.path().filename().string().starts_with(".tmp-")) fs::remove_all(entry.path());
+  // Leftovers of an interrupted invocation, never kept: run folders in progress, and the
+  // temporary files of write_file_atomic (".<name>.tmp.<pid>").
+  auto leftover = [](const fs::path& p) {
+    const std::string name = p.filename().string();
+    return name.starts_with(".tmp-") || (name.starts_with(".") && name.find(".tmp.") != std::string::npos);
+  };
+  for (const fs::path& dir : {options.out, runs_dir})
+    for (const auto& entry : fs::directory_iterator(dir))
+      if (leftover(entry.path())) fs::remove_all(entry.path());
 
   std::vector<const PlannedRun*> mine;
   for (const auto& r : plan.runs)
     if (plan.in_shard(r.index)) mine.push_back(&r);
 
-  const fs::path exe = options.executable.empty() ? fs::read_symlink("/proc/self/exe") : options.executable;
+  // /proc/self/exe, not the path it points to: every run of this invocation executes the very
+  // binary of the parent, even if a rebuild replaces the file meanwhile.
+  const fs::path exe = options.executable.empty() ? fs::path("/proc/self/exe") : options.executable;
   auto final_dir = [&](const PlannedRun& r) { return runs_dir / r.id; };
   auto error_file = [&](const PlannedRun& r) { return runs_dir / (r.id + ".error"); };
   auto record_error = [&](const PlannedRun& r, const std::string& error, const nlohmann::json& details) {
@@ -474,14 +493,14 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepOptions& options,
       const int in = ::open("/dev/null", O_RDONLY);
       const int out = ::open("/dev/null", O_WRONLY);
       const int errfd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (in < 0 || out < 0 || errfd < 0) ::_exit(126);
+      if (in < 0 || out < 0 || errfd < 0) ::_exit(kExitCannotStart);
       ::dup2(in, 0);
       ::dup2(out, 1);
       ::dup2(errfd, 2);
       ::execv(argv[0], argv.data());
       const char msg[] = "quadmpc sweep: cannot execute the quadmpc binary\n";
       [[maybe_unused]] const auto n = ::write(2, msg, sizeof msg - 1);
-      ::_exit(127);
+      ::_exit(kExitCannotStart + 1);
     }
     ++result.executed;
     ++progress.running;
@@ -505,6 +524,12 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepOptions& options,
       } else {
         record_error(r, problem, {{"exit_status", 0}});
       }
+    } else if (WIFEXITED(status) && WEXITSTATUS(status) >= kExitCannotStart) {
+      // Not the run's fault (the binary could not be executed or /dev/null opened): not
+      // recorded, so the next invocation tries again.
+      std::string line = first_line(err_text);
+      if (line.empty()) line = "could not start quadmpc run (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
+      interrupted[c.run] = line + "; not recorded: run the sweep again";
     } else if (WIFEXITED(status)) {
       std::string line = first_line(err_text);
       if (line.empty()) line = "quadmpc run exited with status " + std::to_string(WEXITSTATUS(status));

@@ -29,9 +29,13 @@ std::vector<std::string> finished_runs(const fs::path& dir) {
   return ids;
 }
 
+/// Anything half-written: a run folder in progress or a temporary file of an atomic write.
 bool has_tmp(const fs::path& dir) {
-  for (const auto& e : fs::directory_iterator(dir / "runs"))
-    if (e.path().filename().string().starts_with(".tmp-")) return true;
+  for (const fs::path& d : {dir, dir / "runs"})
+    for (const auto& e : fs::directory_iterator(d)) {
+      const std::string name = e.path().filename().string();
+      if (name.starts_with(".tmp-") || name.find(".tmp.") != std::string::npos) return true;
+    }
   return false;
 }
 
