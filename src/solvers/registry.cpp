@@ -1,6 +1,7 @@
 // The backend registry (controller.solver -> QpSolver) and the status names.
 #include "quadmpc/solvers/ipopt_solver.hpp"
 #include "quadmpc/solvers/qp_solver.hpp"
+#include "quadmpc/solvers/riccati_solver.hpp"
 
 namespace quadmpc::solvers {
 
@@ -18,10 +19,7 @@ std::string_view to_string(SolveStatus status) {
 std::unique_ptr<QpSolver> make_solver(SolverKind kind, const SolverSettings& settings) {
   switch (kind) {
     case SolverKind::kIpopt: return make_ipopt_solver(settings);
-    case SolverKind::kRiccati:
-      // Not available yet: the structured (Riccati) backend's author wires it in here
-      // (include "quadmpc/solvers/riccati_solver.hpp" and return its factory).
-      return nullptr;
+    case SolverKind::kRiccati: return make_riccati_solver(settings);
   }
   return nullptr;
 }
