@@ -36,6 +36,8 @@ struct Location {
 /// Where each key path ("controller.weights.input", "obstacles.2.center.0") was last set.
 using Locations = std::map<std::string, Location>;
 
+struct MapEntry;
+
 /// A YAML node as written: kinds, scalars as text, entries in document order (duplicates kept,
 /// so the loader can reject them), and positions.
 struct Node {
@@ -45,7 +47,15 @@ struct Node {
   std::string text;     ///< scalar value
   int line = 0, column = 0;
   std::vector<Node> items;                      ///< sequence items
-  std::vector<std::pair<Node, Node>> entries;   ///< map entries (key, value)
+  std::vector<MapEntry> entries;                ///< map entries (key, value)
+};
+
+/// One key: value pair of a map. A struct rather than std::pair<Node, Node>: a pair of an
+/// incomplete type inside Node does not compile with clang and libstdc++ 12.
+struct MapEntry {
+  MapEntry(Node k, Node v) : key(std::move(k)), value(std::move(v)) {}
+  Node key;
+  Node value;
 };
 
 [[noreturn]] void fail(const Location& where, const std::string& key_path,
@@ -69,6 +79,10 @@ std::string format_double(double value);
 
 /// Edit distance (optimal string alignment, case-insensitive), for "did you mean".
 int edit_distance(const std::string& a, const std::string& b);
+
+/// Semantic validation of the forest.* keys alone (the loader runs it before expanding a forest).
+void validate_forest_located(const Scenario& scenario, const std::string& source,
+                             const Locations& locations);
 
 /// Semantic validation; errors are placed at the recorded location of the offending key (or its
 /// nearest recorded ancestor), else at `source`:0:0.

@@ -14,6 +14,7 @@
 #include <limits>
 #include <memory>
 
+#include "quadmpc/forest/forest.hpp"
 #include "quadmpc/scenario/loader.hpp"
 #include "scenario/detail.hpp"
 
@@ -307,6 +308,28 @@ class NumberListSlot : public Slot {
   std::vector<double*> values_;
 };
 
+/// A fixed-length list of integers bound to separate ints (forest.count: [min, max]).
+class IntListSlot : public Slot {
+ public:
+  explicit IntListSlot(std::vector<int*> values) : values_(std::move(values)) {}
+  void decode(const Node& node, const std::string& path, Decoder& d) const override {
+    const std::string expected = "a list of " + std::to_string(values_.size()) + " integers";
+    if (node.kind != Node::Kind::kSequence)
+      d.fail(node, path, "wrong type (expected " + expected + ", got " + describe(node) + ")");
+    if (node.items.size() != values_.size())
+      d.fail(node, path, "wrong length (expected " + expected + ", got " + describe(node) + ")");
+    d.record(path, node, true);
+    for (std::size_t i = 0; i < values_.size(); ++i)
+      IntSlot(*values_[i]).decode(node.items[i], join(path, std::to_string(i)), d);
+  }
+  SlotPtr child(const std::string& segment, const std::string& path, const Location& where) const override {
+    return std::make_unique<IntSlot>(*values_[parse_index(segment, values_.size(), path, where)]);
+  }
+
+ private:
+  std::vector<int*> values_;
+};
+
 struct Field {
   std::string name;
   MakeSlot make;
@@ -473,6 +496,9 @@ MakeSlot integer(int& v) { return [&v] { return std::make_unique<IntSlot>(v); };
 MakeSlot vector3(Vector3& v) {
   return [&v] { return std::make_unique<NumberListSlot>(std::vector<double*>{&v[0], &v[1], &v[2]}); };
 }
+MakeSlot range(double& lo, double& hi) {
+  return [&lo, &hi] { return std::make_unique<NumberListSlot>(std::vector<double*>{&lo, &hi}); };
+}
 MakeSlot map(std::vector<Field> fields) {
   return [fields = std::move(fields)] { return std::make_unique<MapSlot>(fields); };
 }
@@ -551,6 +577,24 @@ SlotPtr root_slot(Scenario& s) {
                                           {"place", ObserverDesignMethod::kPlace},
                                           {"decoupled", ObserverDesignMethod::kDecoupled}});
              }}})},
+      {"forest",
+       map({{"enabled",
+             [&f = s.forest] {
+               return std::make_unique<EnumSlot<bool>>(
+                   f.enabled, std::vector<std::pair<std::string, bool>>{{"true", true}, {"false", false}});
+             }},
+            {"count", [&f = s.forest] { return std::make_unique<IntListSlot>(std::vector<int*>{&f.count_min, &f.count_max}); }},
+            {"radius", range(s.forest.radius_min, s.forest.radius_max)},
+            {"spacing", number(s.forest.spacing)},
+            {"corridor_width", number(s.forest.corridor_width)},
+            {"corridor_segments", integer(s.forest.corridor_segments)},
+            {"corridor_lateral", number(s.forest.corridor_lateral)},
+            {"length", number(s.forest.length)},
+            {"width", number(s.forest.width)},
+            {"goal_y", range(s.forest.goal_y_min, s.forest.goal_y_max)},
+            {"altitude", number(s.forest.altitude)},
+            {"endpoint_clearance", number(s.forest.endpoint_clearance)},
+            {"wind", range(s.forest.wind_min, s.forest.wind_max)}})},
   });
 }
 
@@ -588,6 +632,37 @@ void apply_override(Scenario& s, const std::string& argument, std::size_t index,
       argument.substr(equals + 1), Origin{kSource, line, static_cast<int>(equals) + 1}, true);
   Decoder decoder(kSource, locations);
   slot->decode(value, path, decoder);
+}
+
+/// forest.enabled: replaces obstacles, start, goal and wind by the forest drawn from the seed,
+/// then disables the forest, so to_yaml writes the expanded scenario (which reloads to the same
+/// one). The generated keys are located at forest.enabled, for the validation's messages.
+void expand_forest(Scenario& s, const std::string& source, Locations& locations) {
+  scenario_detail::validate_forest_located(s, source, locations);
+  const auto enabled = locations.find("forest.enabled");
+  const Location at = enabled != locations.end() ? enabled->second : Location{source, 0, 0};
+  const forest::ForestLayout f =
+      forest::generate_forest(s.forest, s.seed, s.vehicle.radius + s.controller.obstacle_margin);
+  if (!f.complete())
+    scenario_detail::fail(
+        locations.count("forest.count") ? locations.at("forest.count") : at, "forest.count",
+        "forest too dense (expected room for " + std::to_string(f.requested_count) +
+            " cylinders with the forest's spacing, corridor and clearances, got " +
+            std::to_string(f.obstacles.size()) + " placed after " +
+            std::to_string(forest::kAttemptsPerCylinder) + " draws for the next; seed " +
+            std::to_string(s.seed) + ")");
+  s.obstacles = f.obstacles;
+  s.start_position = f.start_W;
+  s.goal_position = f.goal_W;
+  s.wind_acceleration = f.wind_W;
+  s.forest.enabled = false;
+  for (const char* key : {"obstacles", "start.position", "goal.position", "wind.acceleration"}) {
+    const std::string prefix = std::string(key) + ".";
+    for (auto it = locations.lower_bound(prefix);
+         it != locations.end() && it->first.compare(0, prefix.size(), prefix) == 0;)
+      it = locations.erase(it);
+    locations[key] = at;
+  }
 }
 
 std::string read_file(const std::string& path) {
@@ -630,6 +705,7 @@ Scenario load_scenario_string(const std::string& yaml_text, const std::string& s
     decoder.fail(root, "", "top level is not a map (expected a mapping of keys, got " + describe(root) + ")");
   root_slot(scenario)->decode(root, "", decoder);
   for (std::size_t i = 0; i < overrides.size(); ++i) apply_override(scenario, overrides[i], i, locations);
+  if (scenario.forest.enabled) expand_forest(scenario, source_name, locations);
   scenario_detail::validate_located(scenario, source_name, locations);
   if (key_locations) {
     std::map<std::string, KeyLocation> entries;

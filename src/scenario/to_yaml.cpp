@@ -97,6 +97,22 @@ std::string to_yaml(const Scenario& s) {
   }
   y += "]\n";
   y += std::string("  design: ") + (s.observer.design == ObserverDesignMethod::kPlace ? "place" : "decoupled") + "\n";
+  const ForestConfig& f = s.forest;
+  auto range = [&](double lo, double hi) { return "[" + num(lo) + ", " + num(hi) + "]"; };
+  y += "forest:\n";
+  y += std::string("  enabled: ") + (f.enabled ? "true" : "false") + "\n";
+  y += "  count: [" + std::to_string(f.count_min) + ", " + std::to_string(f.count_max) + "]\n";
+  y += "  radius: " + range(f.radius_min, f.radius_max) + "\n";
+  y += "  spacing: " + num(f.spacing) + "\n";
+  y += "  corridor_width: " + num(f.corridor_width) + "\n";
+  y += "  corridor_segments: " + std::to_string(f.corridor_segments) + "\n";
+  y += "  corridor_lateral: " + num(f.corridor_lateral) + "\n";
+  y += "  length: " + num(f.length) + "\n";
+  y += "  width: " + num(f.width) + "\n";
+  y += "  goal_y: " + range(f.goal_y_min, f.goal_y_max) + "\n";
+  y += "  altitude: " + num(f.altitude) + "\n";
+  y += "  endpoint_clearance: " + num(f.endpoint_clearance) + "\n";
+  y += "  wind: " + range(f.wind_min, f.wind_max) + "\n";
   return y;
 }
 
@@ -125,7 +141,15 @@ bool operator==(const Scenario& a, const Scenario& b) {
            x.tilt_compensation == y.tilt_compensation &&
            x.fault_injection.fraction == y.fault_injection.fraction && x.fault_injection.mode == y.fault_injection.mode;
   };
-  return a.name == b.name && a.seed == b.seed && a.duration == b.duration && a.gravity == b.gravity &&
+  const auto same_forest = [](const ForestConfig& x, const ForestConfig& y) {
+    return x.enabled == y.enabled && x.count_min == y.count_min && x.count_max == y.count_max &&
+           x.radius_min == y.radius_min && x.radius_max == y.radius_max && x.spacing == y.spacing &&
+           x.corridor_width == y.corridor_width && x.corridor_segments == y.corridor_segments &&
+           x.corridor_lateral == y.corridor_lateral && x.length == y.length && x.width == y.width &&
+           x.goal_y_min == y.goal_y_min && x.goal_y_max == y.goal_y_max && x.altitude == y.altitude &&
+           x.endpoint_clearance == y.endpoint_clearance && x.wind_min == y.wind_min && x.wind_max == y.wind_max;
+  };
+  return same_forest(a.forest, b.forest) && a.name == b.name && a.seed == b.seed && a.duration == b.duration && a.gravity == b.gravity &&
          same_vehicle(a.vehicle, b.vehicle) && a.start_position == b.start_position &&
          a.goal_position == b.goal_position && a.goal_tolerance == b.goal_tolerance &&
          same_obstacles(a.obstacles, b.obstacles) && a.wind_acceleration == b.wind_acceleration &&

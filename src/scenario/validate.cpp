@@ -125,10 +125,45 @@ class Checker {
   const Locations& locations_;
 };
 
+/// forest.*: finite values, ordered ranges, at most kMaxObstacles cylinders.
+void check_forest(const ForestConfig& f, const Checker& check) {
+  const int max_count = static_cast<int>(kMaxObstacles);
+  check.integer("forest.count.0", f.count_min, 0, max_count);
+  check.integer("forest.count.1", f.count_max, f.count_min, max_count);
+  check.positive("forest.radius.0", f.radius_min, " m");
+  check.finite("forest.radius.1", f.radius_max);
+  if (!(f.radius_max >= f.radius_min))
+    check.fail("forest.radius.1", "out of range (expected >= forest.radius.0 = " + format_double(f.radius_min) +
+                                      " m, got " + format_double(f.radius_max) + ")");
+  check.non_negative("forest.spacing", f.spacing, " m");
+  check.non_negative("forest.corridor_width", f.corridor_width, " m");
+  check.integer("forest.corridor_segments", f.corridor_segments, 1, 100);
+  check.non_negative("forest.corridor_lateral", f.corridor_lateral, " m");
+  check.positive("forest.length", f.length, " m");
+  check.positive("forest.width", f.width, " m");
+  check.finite("forest.goal_y.0", f.goal_y_min);
+  check.finite("forest.goal_y.1", f.goal_y_max);
+  if (!(f.goal_y_max >= f.goal_y_min))
+    check.fail("forest.goal_y.1", "out of range (expected >= forest.goal_y.0 = " + format_double(f.goal_y_min) +
+                                      " m, got " + format_double(f.goal_y_max) + ")");
+  check.finite("forest.altitude", f.altitude);
+  check.non_negative("forest.endpoint_clearance", f.endpoint_clearance, " m");
+  check.non_negative("forest.wind.0", f.wind_min, " m/s^2");
+  check.finite("forest.wind.1", f.wind_max);
+  if (!(f.wind_max >= f.wind_min))
+    check.fail("forest.wind.1", "out of range (expected >= forest.wind.0 = " + format_double(f.wind_min) +
+                                    " m/s^2, got " + format_double(f.wind_max) + ")");
+}
+
 }  // namespace
+
+void validate_forest_located(const Scenario& s, const std::string& source, const Locations& locations) {
+  check_forest(s.forest, Checker(source, locations));
+}
 
 void validate_located(const Scenario& s, const std::string& source, const Locations& locations) {
   const Checker check(source, locations);
+  check_forest(s.forest, check);
 
   if (s.name.empty()) check.fail("name", "empty name (expected a non-empty string, got \"\")");
   for (char ch : s.name)

@@ -39,7 +39,7 @@ std::string hex_byte(unsigned char c) {
 /// Builds the Node tree from parser events.
 class Builder : public YAML::EventHandler {
  public:
-  explicit Builder(const Origin& origin) : origin_(origin) {}
+  Builder(const Origin& origin, const std::string& text) : origin_(origin), text_(text) {}
 
   bool has_root() const { return has_root_; }
   Node& root() { return root_; }
@@ -68,6 +68,7 @@ class Builder : public YAML::EventHandler {
                 const std::string& value) override {
     // yaml-cpp: "?" = plain (untagged) scalar, "!" = quoted scalar, anything else = explicit tag.
     if (tag != "?" && tag != "!") reject_tag(mark, tag);
+    if (tag == "!") check_closed_quote(mark);
     Node node = make(Node::Kind::kScalar, mark);
     node.quoted = tag == "!";
     node.text = value;
@@ -106,6 +107,25 @@ class Builder : public YAML::EventHandler {
     fail(at(origin_, mark), path(),
          "explicit tags are not supported (expected an untagged value, got tag '" + sanitize(tag) +
              "')");
+  }
+
+  /// yaml-cpp 0.7 accepts a quoted scalar that runs to the end of the text after a line break
+  /// ("name: \"abc\n" loads "abc "): find the closing quote ourselves. Inside quotes the rules
+  /// are exact: '' escapes a single quote, a backslash escapes the next character in "...".
+  void check_closed_quote(const YAML::Mark& mark) const {
+    if (mark.pos < 0 || static_cast<std::size_t>(mark.pos) >= text_.size()) return;
+    const char quote = text_[static_cast<std::size_t>(mark.pos)];
+    if (quote != '"' && quote != '\'') return;  // "! text": a non-specific tag, not a quote
+    for (std::size_t i = static_cast<std::size_t>(mark.pos) + 1; i < text_.size(); ++i) {
+      if (quote == '"' && text_[i] == '\\') {
+        ++i;
+      } else if (text_[i] == quote) {
+        if (quote == '\'' && i + 1 < text_.size() && text_[i + 1] == '\'') ++i;
+        else return;
+      }
+    }
+    fail(at(origin_, mark), path(),
+         std::string("unterminated quoted string (expected a closing ") + quote + ", got the end of the text)");
   }
 
   void open(Node::Kind kind, const YAML::Mark& mark, const std::string& tag) {
@@ -162,6 +182,7 @@ class Builder : public YAML::EventHandler {
   }
 
   Origin origin_;
+  const std::string& text_;
   std::vector<Frame> frames_;
   std::vector<std::string> anchors_;
   Node root_;
@@ -280,7 +301,7 @@ Node parse_document(const std::string& text, const Origin& origin, bool allow_em
   check_text(text, origin);
   check_flow_depth(text, origin);
   std::istringstream in(text);
-  Builder builder(origin);
+  Builder builder(origin, text);
   try {
     YAML::Parser parser(in);
     if (parser.HandleNextDocument(builder)) parser.HandleNextDocument(builder);  // 2nd throws

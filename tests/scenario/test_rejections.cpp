@@ -46,7 +46,7 @@ const std::vector<BadInput> kBadInputs = {
    "bad.yaml:3:5: controller.stage1.horizn: unknown key (expected one of horizon; did you mean 'horizon'?)"},
   {"UnknownTopLevelKey", "Vehicle: {}\n", {},
    "bad.yaml:1:1: Vehicle: unknown key (expected one of name, seed, duration, gravity, vehicle, start, goal, "
-   "obstacles, wind, noise, plant, controller, observer; did you mean 'vehicle'?)"},
+   "obstacles, wind, noise, plant, controller, observer, forest; did you mean 'vehicle'?)"},
   {"UnknownObstacleKey", "obstacles:\n  - {centre: [5, 5], radius: 1}\n", {},
    "bad.yaml:2:6: obstacles.0.centre: unknown key (expected one of center, radius; did you mean 'center'?)"},
   {"MissingObstacleKey", "obstacles:\n  - {center: [5, 5]}\n", {},
@@ -174,6 +174,11 @@ const std::vector<BadInput> kBadInputs = {
   {"OnlyComments", "# nothing here\n\n", {}, "bad.yaml:1:1: empty scenario (expected a mapping of keys, got no content)"},
   {"ParseError", "vehicle:\n  mass: [1, 2\n", {}, "bad.yaml:3:1: YAML syntax error: end of sequence flow not found"},
   {"BadIndentation", "vehicle:\n  mass: 1\n radius: 2\n", {}, "bad.yaml:3:2: YAML syntax error: end of map not found"},
+  // yaml-cpp 0.7 alone would load these as name "abc seed: 3 " (found by the hostile corpus).
+  {"UnterminatedQuote", "name: \"abc\nseed: 3\n", {},
+   "bad.yaml:1:7: name: unterminated quoted string (expected a closing \", got the end of the text)"},
+  {"UnterminatedSingleQuote", "seed: 3\nname: 'it''s\n", {},
+   "bad.yaml:2:7: name: unterminated quoted string (expected a closing ', got the end of the text)"},
   {"Alias", "vehicle:\n  mass: &m 1\n  arm_length: *m\n", {},
    "bad.yaml:3:15: vehicle.arm_length: aliases are not supported (expected an explicit value, got alias '*m')"},
   {"UndefinedAlias", "duration: *nope\n", {},

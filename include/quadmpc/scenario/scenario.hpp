@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "quadmpc/common/types.hpp"
+#include "quadmpc/forest/forest_config.hpp"
 
 namespace quadmpc {
 
@@ -101,6 +102,9 @@ struct Scenario {
   int plant_substeps = 10;                ///< RK4 substeps per control period
   ControllerConfig controller;
   ObserverConfig observer;
+  /// Random forest: when enabled, the loader draws obstacles, start, goal and wind from `seed`
+  /// and writes them into the fields above (then sets enabled to false; see forest/forest.hpp).
+  ForestConfig forest;
 };
 
 }  // namespace quadmpc

@@ -1,0 +1,2 @@
+vehicle:
+  arm_length: {a: 1}

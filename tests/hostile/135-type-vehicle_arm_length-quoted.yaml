@@ -1,0 +1,2 @@
+vehicle:
+  arm_length: "1.5"

@@ -1,0 +1,2 @@
+vehicle:
+  arm_length: null

@@ -1,0 +1,2 @@
+vehicle:
+  radius: {a: 1}

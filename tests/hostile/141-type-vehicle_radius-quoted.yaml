@@ -1,0 +1,2 @@
+vehicle:
+  radius: "1.5"

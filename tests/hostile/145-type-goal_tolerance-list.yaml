@@ -1,0 +1,2 @@
+goal:
+  tolerance: [1, 2]

@@ -1,0 +1,2 @@
+goal:
+  tolerance: null

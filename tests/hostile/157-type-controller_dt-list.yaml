@@ -1,0 +1,2 @@
+controller:
+  dt: [1, 2]

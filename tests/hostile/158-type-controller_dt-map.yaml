@@ -1,0 +1,2 @@
+controller:
+  dt: {a: 1}

@@ -1,0 +1,2 @@
+controller:
+  dt: null

@@ -1,0 +1,2 @@
+controller:
+  max_tilt: true

@@ -1,0 +1,3 @@
+controller:
+  weights:
+    input: [1, 2]

@@ -1,0 +1,2 @@
+controller:
+  soft_penalty: "1.5"

@@ -1,0 +1,2 @@
+controller:
+  soft_penalty: true

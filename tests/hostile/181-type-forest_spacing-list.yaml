@@ -1,0 +1,2 @@
+forest:
+  spacing: [1, 2]

@@ -1,0 +1,2 @@
+forest:
+  spacing: {a: 1}

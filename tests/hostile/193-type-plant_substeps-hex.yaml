@@ -1,0 +1,2 @@
+plant:
+  substeps: 0x10

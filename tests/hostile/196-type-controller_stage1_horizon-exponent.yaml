@@ -1,0 +1,3 @@
+controller:
+  stage1:
+    horizon: 1e3

@@ -1,0 +1,3 @@
+controller:
+  stage2:
+    horizon: ten

@@ -1,0 +1,2 @@
+controller:
+  max_iterations: 0x10

@@ -1,0 +1,2 @@
+forest:
+  corridor_segments: ten

@@ -1,0 +1,2 @@
+forest:
+  corridor_segments: 1e3

@@ -1,0 +1,2 @@
+start:
+  position: {x: 1, y: 2, z: 3}

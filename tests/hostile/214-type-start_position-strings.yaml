@@ -1,0 +1,2 @@
+start:
+  position: [a, b, c]

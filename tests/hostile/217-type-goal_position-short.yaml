@@ -1,0 +1,2 @@
+goal:
+  position: [1, 2]

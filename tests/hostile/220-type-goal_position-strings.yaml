@@ -1,0 +1,2 @@
+goal:
+  position: [a, b, c]

@@ -1,0 +1,2 @@
+wind:
+  acceleration: [1, 2]

@@ -1,0 +1,2 @@
+wind:
+  acceleration: {x: 1, y: 2, z: 3}

@@ -1,0 +1,2 @@
+vehicle:
+  inertia: {x: 1, y: 2, z: 3}

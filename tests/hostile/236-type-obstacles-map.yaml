@@ -1,0 +1,1 @@
+obstacles: {center: [1, 2], radius: 1}

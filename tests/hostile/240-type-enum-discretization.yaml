@@ -1,0 +1,2 @@
+controller:
+  discretization: rk4

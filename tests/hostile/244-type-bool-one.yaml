@@ -1,0 +1,2 @@
+controller:
+  tilt_compensation: 1

@@ -1,0 +1,2 @@
+observer:
+  eigenvalues: {a: 1}

@@ -1,0 +1,2 @@
+obstacles:
+  - {center: [5, 1]}

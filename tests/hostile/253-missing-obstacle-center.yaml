@@ -1,0 +1,2 @@
+obstacles:
+  - {radius: 0.5}

@@ -1,0 +1,2 @@
+obstacles:
+  - {center: [5], radius: 0.5}

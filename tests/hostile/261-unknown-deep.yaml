@@ -1,0 +1,3 @@
+controller:
+  stage1:
+    horizn: 5

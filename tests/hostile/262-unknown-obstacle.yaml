@@ -1,0 +1,2 @@
+obstacles:
+  - {centre: [5, 5], radius: 1}

@@ -1,0 +1,2 @@
+forest:
+  enabeld: true

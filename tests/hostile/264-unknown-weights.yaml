@@ -1,0 +1,3 @@
+controller:
+  weights:
+    q: 1

@@ -1,0 +1,1 @@
+zzzzzzzz: 1

@@ -1,0 +1,3 @@
+vehicle :
+  mass: 1
+  wings: 2

@@ -1,0 +1,2 @@
+noise:
+  velocity_std: 0.1

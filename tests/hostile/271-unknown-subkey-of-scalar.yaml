@@ -1,0 +1,2 @@
+duration:
+  value: 3

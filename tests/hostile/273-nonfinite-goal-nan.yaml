@@ -1,0 +1,2 @@
+goal:
+  position: [.nan, 0, 1]

@@ -1,0 +1,2 @@
+goal:
+  position: [.NaN, 0, 1]

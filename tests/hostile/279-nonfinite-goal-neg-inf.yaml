@@ -1,0 +1,2 @@
+goal:
+  position: [-.inf, 0, 1]

@@ -1,0 +1,2 @@
+goal:
+  position: [1e999, 0, 1]

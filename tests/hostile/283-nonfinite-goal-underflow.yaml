@@ -1,0 +1,2 @@
+goal:
+  position: [1e-999, 0, 1]

@@ -1,0 +1,2 @@
+goal:
+  position: [-1e400, 0, 1]

@@ -1,0 +1,2 @@
+wind:
+  acceleration: [0, .nan, 0]

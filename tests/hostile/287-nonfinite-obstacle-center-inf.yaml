@@ -1,0 +1,2 @@
+obstacles:
+  - {center: [.inf, 0], radius: 0.5}

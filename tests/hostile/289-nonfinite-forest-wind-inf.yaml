@@ -1,0 +1,2 @@
+forest:
+  wind: [0, .inf]

@@ -1,0 +1,2 @@
+vehicle:
+  inertia: [1e-3, -1e-3, 1e-3]

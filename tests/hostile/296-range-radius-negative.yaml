@@ -1,0 +1,2 @@
+vehicle:
+  radius: -0.3

@@ -1,0 +1,2 @@
+noise:
+  position_std: -0.05

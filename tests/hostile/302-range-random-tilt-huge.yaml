@@ -1,0 +1,2 @@
+controller:
+  random_tilt: 0.6

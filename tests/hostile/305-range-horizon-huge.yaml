@@ -1,0 +1,3 @@
+controller:
+  stage1:
+    horizon: 99999999999

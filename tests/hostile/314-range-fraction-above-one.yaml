@@ -1,0 +1,3 @@
+controller:
+  fault_injection:
+    fraction: 1.5

@@ -1,0 +1,3 @@
+controller:
+  stage2:
+    terminal_level: 1000

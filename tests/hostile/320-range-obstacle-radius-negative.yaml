@@ -1,0 +1,2 @@
+obstacles:
+  - {center: [5, 3], radius: -1}

@@ -1,0 +1,2 @@
+obstacles:
+  - {center: [0, 0], radius: 1e300}

@@ -1,0 +1,2 @@
+forest:
+  count: [5, 3]

@@ -1,0 +1,2 @@
+forest:
+  radius: [0.5, 0.2]

@@ -1,0 +1,2 @@
+forest:
+  length: -10

@@ -1,0 +1,2 @@
+forest:
+  enabled: yes

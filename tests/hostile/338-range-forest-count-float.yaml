@@ -1,0 +1,2 @@
+forest:
+  count: [1.5, 3]

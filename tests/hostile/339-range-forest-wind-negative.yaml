@@ -1,0 +1,2 @@
+forest:
+  wind: [-1, 1]

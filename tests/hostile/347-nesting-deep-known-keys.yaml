@@ -1,0 +1,6 @@
+controller:
+  weights:
+    input:
+      a:
+        b:
+          c: 1

@@ -1,0 +1,2 @@
+vehicle: &v {mass: 1}
+controller: *v

@@ -1,0 +1,2 @@
+duration: &d 30
+gravity: *d

@@ -1,0 +1,3 @@
+base: &b {mass: 1}
+vehicle:
+  <<: *b

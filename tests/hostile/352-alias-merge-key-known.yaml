@@ -1,0 +1,3 @@
+vehicle: &b {mass: 1}
+start:
+  <<: *b

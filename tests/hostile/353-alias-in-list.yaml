@@ -1,0 +1,4 @@
+goal:
+  position: &p [1, 2, 3]
+start:
+  position: *p

@@ -1,0 +1,3 @@
+name: &k mass
+vehicle:
+  *k : 1

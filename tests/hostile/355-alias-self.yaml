@@ -1,0 +1,2 @@
+vehicle: &v
+  mass: *v

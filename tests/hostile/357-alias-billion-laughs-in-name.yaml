@@ -1,0 +1,2 @@
+name: &a [x, x]
+seed: [*a, *a, *a, *a, *a, *a, *a, *a, *a]

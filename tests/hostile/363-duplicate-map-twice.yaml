@@ -1,0 +1,4 @@
+controller:
+  dt: 0.1
+controller:
+  dt: 0.2

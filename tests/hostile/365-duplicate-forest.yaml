@@ -1,0 +1,3 @@
+forest:
+  enabled: false
+  enabled: true

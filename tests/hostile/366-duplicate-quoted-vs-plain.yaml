@@ -1,0 +1,2 @@
+duration: 3
+"duration": 4

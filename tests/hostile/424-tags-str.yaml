@@ -1,0 +1,1 @@
+duration: !!str 30

@@ -1,0 +1,1 @@
+vehicle: !quad {mass: 1}

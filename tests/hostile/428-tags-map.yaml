@@ -1,0 +1,1 @@
+vehicle: !!map {mass: 1}

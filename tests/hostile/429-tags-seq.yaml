@@ -1,0 +1,2 @@
+goal:
+  position: !!seq [1, 2, 3]

@@ -1,0 +1,1 @@
+name: !<tag:yaml.org,2002:str> x

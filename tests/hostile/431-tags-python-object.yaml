@@ -1,0 +1,1 @@
+name: !!python/object:os.system rm

@@ -1,0 +1,3 @@
+%TAG !q! tag:quadmpc:
+---
+name: !q!x y
