@@ -156,6 +156,8 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
   tilts.reserve(s.obstacles.size());
 
   obstacles::FreeRegion region;
+  std::vector<design::PositionHalfplane> frozen;
+  frozen.reserve(s.obstacles.size());
   bool stage2 = false;
   double terminal_level = 0.0;
 
@@ -218,11 +220,11 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
 
     // 5. Terminal level for the frozen constraints about the current target.
     if (stage2) {
-      std::vector<design::PositionHalfplane> hp;
-      for (const auto& h : region) hp.push_back({h.normal, h.offset});
+      if (frozen.empty())  // the frozen region's halfplanes, built once at the switch
+        for (const auto& h : region) frozen.push_back({h.normal, h.offset});
       const design::TerminalLevel tl = design::largest_terminal_level(
           design.dare.P, design::terminal_constraints(tr.x_r, tr.u_r, design.dare.K, cfg.max_tilt,
-                                                      design.u_lb, design.u_ub, hp));
+                                                      design.u_lb, design.u_ub, frozen));
       terminal_level = std::min(cfg.stage2_terminal_level, tl.c_max);
       if (sum.terminal_binding.empty()) {
         sum.terminal_c_max = tl.c_max;
