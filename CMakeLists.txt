@@ -128,6 +128,11 @@ if(QUADMPC_BUILD_TESTS)
       add_dependencies(test_hostile quadmpc)
     endif()
   endif()
+  if(TARGET quadmpc)
+    # "Nothing lost": SIGKILL a sweep 20 times at random moments, resume, compare sweep.csv.
+    add_test(NAME kill_sweep COMMAND ${PROJECT_SOURCE_DIR}/tests/hostile/test_kill_sweep.sh $<TARGET_FILE:quadmpc> 20)
+    set_tests_properties(kill_sweep PROPERTIES TIMEOUT 600)
+  endif()
   quadmpc_test(batch DEPS quadmpc_app)
   if(TARGET test_batch AND TARGET quadmpc)
     add_dependencies(test_batch quadmpc)  # sweeps, merges, compares and recipes run the binary
