@@ -130,6 +130,7 @@ bool equality_basis(const ocp::EqualityMatrix& E, StageWork& S) {
   const int ne = static_cast<int>(E.rows());
   const double tiny = 1e-10 * std::max(1.0, inf_norm(E));
   S.Yb.setZero(kInputs, ne);
+  S.Zb.setZero(kInputs, kInputs - ne);  // sized before any early return
   EqSquare R = EqSquare::Zero(ne, ne);
   for (int i = 0; i < ne; ++i) {
     InputVector v = E.row(i).transpose();
@@ -147,7 +148,6 @@ bool equality_basis(const ocp::EqualityMatrix& E, StageWork& S) {
   S.Rinv = R.triangularView<Eigen::Upper>().solve(EqSquare::Identity(ne, ne));
   S.RinvT = S.Rinv.transpose();
   const int nz = kInputs - ne;
-  S.Zb.setZero(kInputs, nz);
   int found = 0;
   for (int c = 0; c < kInputs && found < nz; ++c) {
     InputVector v = InputVector::Unit(c);
@@ -211,7 +211,7 @@ void RiccatiIpm::load_data(const ocp::OcpQp& qp) {
   }
 }
 
-void RiccatiIpm::initialize(const ocp::OcpQp& qp, const ocp::OcpSolution* ws) {
+void RiccatiIpm::initialize(const ocp::OcpQp& qp, const ocp::OcpSolution* ws, bool allow_lqr) {
   const bool warm = ws != nullptr;
   const double floor = warm ? options_.warm_slack : options_.initial_slack;
   const double mu0 = warm ? options_.warm_mu : options_.initial_mu;
@@ -236,7 +236,7 @@ void RiccatiIpm::initialize(const ocp::OcpQp& qp, const ocp::OcpSolution* ws) {
     }
   }
 
-  if (!warm && options_.cold_start_lqr) {
+  if (!warm && allow_lqr && options_.cold_start_lqr) {
     for (int k = 0; k <= N_; ++k) {
       StageWork& S = stages_[k];
       S.t.setOnes();
@@ -907,14 +907,16 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
 
   load_data(qp);
   if (!equality_rank_ok_) {
-    initialize(qp, nullptr);
+    // No factorisation with a rank-deficient E (its null-space basis is incomplete): the
+    // reported iterate is the rollout of the smallest admissible inputs.
+    initialize(qp, nullptr, /*allow_lqr=*/false);
     compute_residuals(qp);
     write_solution(qp, solution);
     return finish(SolveStatus::kNumericalError, "E rank-deficient");
   }
   const bool use_warm =
       settings_.warm_start && warm_start != nullptr && warm_start_matches(qp, *warm_start);
-  initialize(qp, use_warm ? warm_start : nullptr);
+  initialize(qp, use_warm ? warm_start : nullptr, /*allow_lqr=*/true);
   // A hard row at k = 0 without input terms only tests the fixed x0.
   {
     const ocp::Stage& st = qp.stages[0];

@@ -107,7 +107,8 @@ class RiccatiIpm {
 
   bool warm_start_matches(const ocp::OcpQp& qp, const ocp::OcpSolution& ws) const;
   void load_data(const ocp::OcpQp& qp);
-  void initialize(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start);
+  /// allow_lqr: a cold start may use the unconstrained LQ optimum (needs a factorisation).
+  void initialize(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start, bool allow_lqr);
   Norms compute_residuals(const ocp::OcpQp& qp);
   double hard_violation(const ocp::OcpQp& qp) const;  // of the current primal, l1
   bool factorize(const ocp::OcpQp& qp);  // false: R + B'PB or E H^-1 E' not positive definite
