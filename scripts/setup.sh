@@ -4,6 +4,7 @@
 #   scripts/setup.sh run     # install, build, run the paper forest (build/quadmpc run)
 #   scripts/setup.sh test    # install, build, run every test (ctest)
 #   scripts/setup.sh build   # install and build only
+#   scripts/setup.sh sanitize  # install, build with ASan + UBSan into build-asan/, run every test
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -36,6 +37,19 @@ build() {
   cmake --build build -j"$(nproc)"
 }
 
+# The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (QUADMPC_SANITIZE) in its
+# own folder: -O1 -g without NDEBUG, so Eigen's size and range assertions are on as well. Any
+# report aborts the test that hit it (-fno-sanitize-recover, halt_on_error); LeakSanitizer is on
+# with no suppressions.
+sanitize() {
+  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=0
+  export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  cmake -S . -B build-asan -DQUADMPC_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g"
+  cmake --build build-asan -j"$(nproc)"
+  (cd build-asan && ctest --output-on-failure -j"$(nproc)")
+}
+
 mode=${1:-run}
 case "$mode" in
   run)
@@ -52,8 +66,12 @@ case "$mode" in
     install_missing
     build
     ;;
+  sanitize)
+    install_missing
+    sanitize
+    ;;
   *)
-    echo "usage: scripts/setup.sh [run|test|build]" >&2
+    echo "usage: scripts/setup.sh [run|test|build|sanitize]" >&2
     exit 2
     ;;
 esac
