@@ -15,6 +15,7 @@
 #include <sched.h>
 #include <unistd.h>
 
+#include "quadmpc/app/bench.hpp"
 #include "quadmpc/app/commands.hpp"
 #include "quadmpc/app/compare.hpp"
 #include "quadmpc/app/sweep.hpp"
@@ -189,6 +190,31 @@ struct CompareCliOptions {
   std::vector<std::string> tols;
 };
 
+struct BenchCliOptions {
+  CommonOptions common;
+  quadmpc::app::BenchOptions bench;
+  bool json = false, quiet = false;
+};
+
+int run_bench(const BenchCliOptions& o) {
+  // The horizons go through the scenario loader like any --set, so a bad N gets the usual
+  // located error (exit 2) before anything is timed.
+  std::vector<std::string> sets = o.common.sets;
+  for (const int N : o.bench.horizons) {
+    std::vector<std::string> probe = sets;
+    probe.push_back("controller.stage1.horizon=" + std::to_string(N));
+    probe.push_back("controller.stage2.horizon=" + std::to_string(N));
+    (void)quadmpc::app::load(o.common.scenario, probe);
+  }
+  const auto loaded = quadmpc::app::load(o.common.scenario, sets);
+  std::function<void(const std::string&)> progress;
+  if (!o.quiet) progress = [](const std::string& line) { std::cerr << "bench: " << line << "\n"; };
+  const auto report = quadmpc::app::run_bench(loaded.scenario, o.bench, progress);
+  if (o.json) std::cout << quadmpc::app::bench_json(report).dump(2) << "\n";
+  else std::cout << quadmpc::app::bench_text(report);
+  return kExitOk;
+}
+
 int run_compare(const CompareCliOptions& o) {
   quadmpc::app::CompareOptions options;
   options.tolerance = {o.rtol, o.atol};
@@ -307,6 +333,31 @@ int main(int argc, char** argv) {
   compare->add_option("--tol", compare_opts.tols, "one column's tolerance, column=rtol:atol (repeatable)")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
+  BenchCliOptions bench_opts;
+  CLI::App* bench = app.add_subcommand(
+      "bench", "Time the QP backends on the same QPs recorded from closed-loop runs of the scenario "
+               "(both stage horizons set to each --horizons N): Ipopt, riccati and the floor (one "
+               "unconstrained Riccati solve of the same size); print medians, p95 and ratios, then "
+               "the whole scenario end to end with each backend. A benchmark: it prints figures and "
+               "never fails on speed. Progress goes to stderr.");
+  add_common(bench, bench_opts.common);
+  bench->add_option("--horizons", bench_opts.bench.horizons, "horizons N to record and time (default 10 30)")
+      ->check(CLI::PositiveNumber)
+      ->delimiter(',');
+  bench->add_option("--qps", bench_opts.bench.qps, "recorded QPs per horizon (default 100)")
+      ->check(CLI::PositiveNumber);
+  bench->add_option("--repeats", bench_opts.bench.repeats,
+                    "timed solves per QP for riccati and the floor, median kept (default 20)")
+      ->check(CLI::PositiveNumber);
+  bench->add_option("--ipopt-repeats", bench_opts.bench.ipopt_repeats,
+                    "timed solves per QP for Ipopt, median kept (default 3)")
+      ->check(CLI::PositiveNumber);
+  bench->add_option("--runs", bench_opts.bench.end_to_end_repeats,
+                    "whole-scenario runs per backend, median kept (default 3)")
+      ->check(CLI::PositiveNumber);
+  bench->add_flag("--json", bench_opts.json, "one JSON object on stdout");
+  bench->add_flag("--quiet", bench_opts.quiet, "no progress lines on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -326,6 +377,7 @@ int main(int argc, char** argv) {
     if (sweep->parsed()) return run_sweep(sweep_opts);
     if (merge->parsed()) return run_merge(merge_dirs, merge_out);
     if (compare->parsed()) return run_compare(compare_opts);
+    if (bench->parsed()) return run_bench(bench_opts);
   } catch (const quadmpc::InputError& e) {
     std::cerr << e.what() << "\n";
     return kExitInput;

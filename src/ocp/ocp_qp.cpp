@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 namespace quadmpc::ocp {
@@ -48,7 +49,9 @@ void add_bounds(KktResiduals& r, const Eigen::Matrix<double, n, 1>& z,
   }
 }
 
-bool all_finite(const auto& m) { return m.size() == 0 || m.allFinite(); }
+/// x * 0 is 0 for finite x and NaN for NaN or +-inf, so the sum is 0 exactly when every entry is
+/// finite (no overflow, unlike summing the entries). Vectorises, where allFinite() does not.
+bool all_finite(const auto& m) { return m.size() == 0 || (m.array() * 0.0).sum() == 0.0; }
 
 /// Symmetry within a relative tolerance (data typed or computed in double).
 bool is_symmetric(const auto& m) {
@@ -183,15 +186,20 @@ KktResiduals kkt_residuals(const OcpQp& qp, const OcpSolution& sol) {
 }
 
 std::string validate(const OcpQp& qp) {
-  std::ostringstream err;
+  // The stream is made only when a check fails (constructing one costs more than the checks).
+  std::optional<std::ostringstream> stream;
+  const auto err = [&]() -> std::ostringstream& {
+    if (!stream) stream.emplace();
+    return *stream;
+  };
   const int N = qp.horizon;
   if (N < 1) {
-    err << "horizon must be >= 1, got " << N;
-    return err.str();
+    err() << "horizon must be >= 1, got " << N;
+    return err().str();
   }
   if (static_cast<int>(qp.stages.size()) < N + 1) {
-    err << "stages: expected at least N + 1 = " << N + 1 << " entries, got " << qp.stages.size();
-    return err.str();
+    err() << "stages: expected at least N + 1 = " << N + 1 << " entries, got " << qp.stages.size();
+    return err().str();
   }
   if (!qp.x0.allFinite()) return "x0: not finite";
 
@@ -199,8 +207,8 @@ std::string validate(const OcpQp& qp) {
     const Stage& st = qp.stages[k];
     const bool terminal = (k == N);
     auto fail = [&](const std::string& what) {
-      err << "stages[" << k << "]." << what;
-      return err.str();
+      err() << "stages[" << k << "]." << what;
+      return err().str();
     };
     const int ng = st.num_general();
     if (st.G.rows() != ng || st.soft.size() != ng || (!terminal && st.D.rows() != ng)) {
@@ -241,8 +249,8 @@ std::string validate(const OcpQp& qp) {
     if (!ts.P.allFinite() || !ts.center.allFinite()) return "terminal: P, center not finite";
     if (!is_symmetric(ts.P)) return "terminal.P: not symmetric";
     if (!(std::isfinite(ts.level) && ts.level > 0.0)) {
-      err << "terminal.level: expected a finite level > 0, got " << ts.level;
-      return err.str();
+      err() << "terminal.level: expected a finite level > 0, got " << ts.level;
+      return err().str();
     }
   }
   return {};

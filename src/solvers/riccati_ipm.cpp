@@ -17,6 +17,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <cstdio>
+#include <cstdlib>
 
 #include <Eigen/Cholesky>
 
@@ -119,6 +121,34 @@ void bound_step_take(BoundBlock<n>& blk, double alpha) {
   blk.lam += alpha * blk.dlam;
 }
 
+/// In-place Cholesky factor (lower triangle of A; the strict upper part is left as it was) of a
+/// symmetric PSD matrix. The first `strict` pivots must be positive (the inputs: R~ + B'PB is
+/// positive definite); a later pivot at or below 1e-14 times its diagonal entry is a direction
+/// of zero curvature (a cost-to-go that is flat there) and gets a zero column. False on a
+/// non-positive strict pivot or a NaN.
+template <int n>
+bool psd_cholesky(Eigen::Matrix<double, n, n>& A, int strict) {
+  for (int j = 0; j < n; ++j) {
+    const double a_jj = A(j, j);
+    double d = a_jj;
+    for (int l = 0; l < j; ++l) d -= A(j, l) * A(j, l);
+    if (!(d > 1e-14 * std::abs(a_jj))) {
+      if (j < strict || std::isnan(d)) return false;
+      for (int i = j; i < n; ++i) A(i, j) = 0.0;
+      continue;
+    }
+    const double ljj = std::sqrt(d);
+    A(j, j) = ljj;
+    const double inv = 1.0 / ljj;
+    for (int i = j + 1; i < n; ++i) {
+      double v = A(i, j);
+      for (int l = 0; l < j; ++l) v -= A(i, l) * A(j, l);
+      A(i, j) = v * inv;
+    }
+  }
+  return true;
+}
+
 constexpr int kRefinementPasses = 3;
 constexpr int kNoProgressIterations = 25;  // iterations without a better iterate -> stop
 
@@ -157,7 +187,11 @@ bool equality_basis(const ocp::EqualityMatrix& E, StageWork& S) {
     }
     if (v.norm() > 1e-3) S.Zb.col(found++) = v.normalized();
   }
-  return found == nz;
+  if (found != nz) return false;
+  S.T.leftCols(nz) = S.Zb;
+  S.T.rightCols(ne) = S.Yb;
+  S.nz = nz;
+  return true;
 }
 
 }  // namespace
@@ -185,6 +219,8 @@ void RiccatiIpm::load_data(const ocp::OcpQp& qp) {
     }
     for (int i = 0; i < ng; ++i) S.soft_mask(i) = st.soft(i) > 0.0 ? 1.0 : 0.0;
     const int ne = has_input ? st.num_equality() : 0;
+    S.T.setIdentity();
+    S.nz = kInputs;
     if (ne > 0 && !equality_basis(st.E, S)) equality_rank_ok_ = false;
     for (auto* v : {&S.nu, &S.nu_lin, &S.r_eq, &S.rhs_eq, &S.acc_nu}) v->setZero(ne);
     S.x.setZero();
@@ -282,7 +318,7 @@ void RiccatiIpm::initialize(const ocp::OcpQp& qp, const ocp::OcpSolution* ws, bo
     const int ng = st.num_general();
     if (ng == 0) continue;
     ocp::GeneralVector c = st.G * S.x - st.g;
-    if (k < N_) c.noalias() += st.D * S.u;
+    if (k < N_) c.noalias() += st.D.lazyProduct(S.u);
     for (int i = 0; i < ng; ++i) {
       if (S.soft_mask(i) > 0.0) {
         // s >= floor with t = s - c >= floor; lam + lam_s = w exactly.
@@ -347,7 +383,7 @@ RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
     const ocp::Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
     const bool has_input = k < N_;
-    S.grad_x.noalias() = st.Q * S.x;
+    S.grad_x.noalias() = st.Q.lazyProduct(S.x);
     S.grad_x += st.q;
     if (k >= 1) {
       bound_residual(S.xl, S.x, -1.0);
@@ -361,7 +397,7 @@ RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
       n.lam_max = std::max({n.lam_max, S.xl.lam.maxCoeff(), S.xu.lam.maxCoeff()});
     }
     if (has_input) {
-      S.grad_u.noalias() = st.R * S.u;
+      S.grad_u.noalias() = st.R.lazyProduct(S.u);
       S.grad_u += st.r;
       bound_residual(S.ul, S.u, -1.0);
       bound_residual(S.uu, S.u, 1.0);
@@ -375,11 +411,11 @@ RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
     }
     const int ng = st.num_general();
     if (ng > 0) {
-      S.r_g.noalias() = st.G * S.x;
-      if (has_input) S.r_g.noalias() += st.D * S.u;
+      S.r_g.noalias() = st.G.lazyProduct(S.x);
+      if (has_input) S.r_g.noalias() += st.D.lazyProduct(S.u);
       S.r_g += S.t - S.s - st.g;
-      S.grad_x.noalias() += st.G.transpose() * S.lam;
-      if (has_input) S.grad_u.noalias() += st.D.transpose() * S.lam;
+      S.grad_x.noalias() += st.G.transpose().lazyProduct(S.lam);
+      if (has_input) S.grad_u.noalias() += st.D.transpose().lazyProduct(S.lam);
       S.r_w = S.soft_mask.cwiseProduct(st.soft - S.lam - S.lam_s);
       n.primal = std::max(n.primal, inf_norm(S.r_g));
       n.stationarity = std::max(n.stationarity, inf_norm(S.r_w));
@@ -391,7 +427,7 @@ RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
     }
     if (k == N_ && terminal_.active) {
       const StateVector e = S.x - qp.terminal.center;
-      terminal_.grad.noalias() = 2.0 * (qp.terminal.P * e);
+      terminal_.grad.noalias() = 2.0 * (qp.terminal.P.lazyProduct(e));
       terminal_.r = 0.5 * e.dot(terminal_.grad) - qp.terminal.level + terminal_.t;
       S.grad_x += terminal_.lam * terminal_.grad;
       n.primal = std::max(n.primal, std::abs(terminal_.r));
@@ -401,25 +437,25 @@ RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
       n.lam_max = std::max(n.lam_max, terminal_.lam);
     }
     if (has_input) {
-      S.r_dyn.noalias() = st.A * S.x;
-      S.r_dyn.noalias() += st.B * S.u;
+      S.r_dyn.noalias() = st.A.lazyProduct(S.x);
+      S.r_dyn.noalias() += st.B.lazyProduct(S.u);
       S.r_dyn += st.b - stages_[k + 1].x;
       n.primal = std::max(n.primal, inf_norm(S.r_dyn));
       if (S.nu.size() > 0) {
-        S.r_eq.noalias() = st.E * S.u;
+        S.r_eq.noalias() = st.E.lazyProduct(S.u);
         S.r_eq -= st.e;
         n.primal = std::max(n.primal, inf_norm(S.r_eq));
       }
       n.multiplier_max = std::max(n.multiplier_max, inf_norm(S.pi));
       if (S.nu.size() > 0) n.multiplier_max = std::max(n.multiplier_max, inf_norm(S.nu));
       InputVector su = S.grad_u;
-      su.noalias() += st.B.transpose() * S.pi;
-      if (S.nu.size() > 0) su.noalias() += st.E.transpose() * S.nu;
+      su.noalias() += st.B.transpose().lazyProduct(S.pi);
+      if (S.nu.size() > 0) su.noalias() += st.E.transpose().lazyProduct(S.nu);
       n.stationarity = std::max(n.stationarity, inf_norm(su));
     }
     if (k >= 1) {
       StateVector sx = S.grad_x - stages_[k - 1].pi;
-      if (has_input) sx.noalias() += st.A.transpose() * S.pi;
+      if (has_input) sx.noalias() += st.A.transpose().lazyProduct(S.pi);
       n.stationarity = std::max(n.stationarity, inf_norm(sx));
     }
   }
@@ -430,6 +466,17 @@ RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
 }
 
 bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
+  // Square-root Riccati recursion (as in HPIPM): with P_{k+1} = L L', stage k's Hessian over
+  // (w, x), w = T' u the input in the basis T = [null(E) range(E')], is
+  //   M = [T'(R~ + B'PB)T  T'(S~ + B'PA); .  Q~ + A'PA] = RSQ + Y'Y,  Y = L'[B T  A],
+  // whose Cholesky factor [Lv 0; Lxv Lx] gives P_k = Lx Lx' directly: every P_k is PSD by
+  // construction, however large the barrier weights (lam / t up to 1e16) get. The inputs fixed
+  // by the equality (the range(E') part of w) are taken out of M (unit pivot, no coupling) and
+  // enter the vector pass as a known offset. R~, S~, Q~ are R, 0, Q plus the bounds' barrier
+  // weights and the general rows' condensed weights D' d D, D' d G, G' d G.
+  // All products are between small fixed-size blocks: lazyProduct evaluates them coefficient-
+  // wise, where Eigen's default for sizes above 8 would pack them for its blocked GEMM kernel.
+  //
   // Condensed barrier weights of the general rows (effective weight for soft rows).
   for (int k = 0; k <= N_; ++k) {
     StageWork& S = stages_[k];
@@ -447,93 +494,79 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
   {
     const ocp::Stage& st = qp.stages[N_];
     StageWork& SN = stages_[N_];
-    SN.P = st.Q;
-    SN.P.diagonal() += bound_weight(SN.xl) + bound_weight(SN.xu);
-    for (int i = 0; i < SN.t.size(); ++i) {
-      const StateVector gi = st.G.row(i).transpose();
-      SN.P.noalias() += (SN.d_eff(i) * gi) * gi.transpose();
+    StateMatrix PN = st.Q;
+    PN.diagonal() += bound_weight(SN.xl) + bound_weight(SN.xu);
+    if (SN.t.size() > 0) {
+      SN.DG = SN.d_eff.asDiagonal() * st.G;
+      PN.noalias() += st.G.transpose().lazyProduct(SN.DG);
     }
     if (terminal_.active) {
-      SN.P += (2.0 * terminal_.lam) * qp.terminal.P;
-      SN.P.noalias() +=
-          ((terminal_.lam / terminal_.t) * terminal_.grad) * terminal_.grad.transpose();
+      PN += (2.0 * terminal_.lam) * qp.terminal.P;
+      PN.noalias() += ((terminal_.lam / terminal_.t) * terminal_.grad) * terminal_.grad.transpose();
     }
+    if (!PN.allFinite() || !psd_cholesky<kStates>(PN, 0)) return false;
+    SN.L = PN.triangularView<Eigen::Lower>();
   }
 
   for (int k = N_ - 1; k >= 0; --k) {
     const ocp::Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
-    const StateMatrix& Pn = stages_[k + 1].P;
-    const CrossMatrix BP = st.B.transpose() * Pn;
-    InputSquare Hu = st.R;
-    Hu.noalias() += BP * st.B;
-    Hu.diagonal() += bound_weight(S.ul) + bound_weight(S.uu);
-    for (int i = 0; i < S.t.size(); ++i) {
-      const InputVector di = st.D.row(i).transpose();
-      Hu.noalias() += (S.d_eff(i) * di) * di.transpose();
-    }
-    if (!Hu.allFinite()) return false;
-    Eigen::LLT<InputSquare> llt(Hu);
-    if (llt.info() != Eigen::Success) {
-      // Rounding can cost a positive definite R + B'PB (condition 1e16 near convergence) its
-      // last pivot: retry once with a relative shift; an indefinite R still fails.
-      Hu.diagonal().array() += 1e-12 * Hu.diagonal().cwiseAbs().maxCoeff();
-      llt.compute(Hu);
-      if (llt.info() != Eigen::Success) return false;
+    const StateMatrix& Ln = stages_[k + 1].L;
+    const int ng = static_cast<int>(S.t.size());
+    const bool eq = S.nz < kInputs;
+
+    // Stage Hessian blocks in u: R~ (Ht), S~ (St); Q~ goes straight into M.
+    S.Ht = st.R;
+    S.Ht.diagonal() += bound_weight(S.ul) + bound_weight(S.uu);
+    if (ng > 0) {
+      S.DD = S.d_eff.asDiagonal() * st.D;
+      S.DG = S.d_eff.asDiagonal() * st.G;
+      S.Ht.noalias() += st.D.transpose().lazyProduct(S.DD);
+      S.St.noalias() = S.DD.transpose().lazyProduct(st.G);
+    } else {
+      S.St.setZero();
     }
 
-    const int ne = static_cast<int>(S.nu.size());
-    if (ne > 0) {
-      // Null-space elimination of E du = e_rhs: du = Yb R^-T e_rhs + Zb v, with v minimising
-      // the stage's quadratic over the null space of E (reduced Hessian Zb' Hu Zb). Exact
-      // (E Zb = 0 to rounding) and free of the cancellation of the Schur form E Hu^-1 E'.
-      const int nz = kInputs - ne;
-      S.W.setZero();
-      if (nz > 0) {
-        const NullMatrix HZ = Hu * S.Zb;
-        const ReducedSquare Hr = S.Zb.transpose() * HZ;
-        Eigen::LLT<ReducedSquare> llt_r(Hr);
-        if (llt_r.info() != Eigen::Success) return false;
-        const NullMatrix ZHr = S.Zb * llt_r.solve(ReducedSquare::Identity(nz, nz));
-        S.W.noalias() = -ZHr * S.Zb.transpose();
-      }
-      const InputEqMatrix Yr = S.Yb * S.RinvT;
-      S.Z = Yr;
-      S.Z.noalias() += S.W * (Hu * Yr);
+    // Y = L'[B T  A] and M = RSQ + Y'Y (lower triangle is what the factorisation reads).
+    Eigen::Matrix<double, kStates, kInputs + kStates> Y;
+    if (eq) {
+      const InputMatrix BT = st.B.lazyProduct(S.T);
+      Y.leftCols<kInputs>().noalias() = Ln.transpose().lazyProduct(BT);
     } else {
-      S.W = -llt.solve(InputSquare::Identity());
+      Y.leftCols<kInputs>().noalias() = Ln.transpose().lazyProduct(st.B);
     }
-
-    if (k >= 1) {
-      S.M.noalias() = BP * st.A;
-      for (int i = 0; i < S.t.size(); ++i) {
-        const InputVector di = st.D.row(i).transpose();
-        S.M.noalias() += (S.d_eff(i) * di) * st.G.row(i);
-      }
-      S.K.noalias() = S.W * S.M;
-      // P = [I; K]' H_k [I; K] + (A + B K)' P_{k+1} (A + B K): a sum of PSD terms, which
-      // (unlike Q + A'PA + M'K) stays PSD under rounding when barrier weights reach 1e16.
-      StateMatrix Acl = st.A;
-      Acl.noalias() += st.B * S.K;
-      const StateMatrix PAcl = Pn * Acl;
-      InputSquare Rt = st.R;
-      Rt.diagonal() += bound_weight(S.ul) + bound_weight(S.uu);
-      const CrossMatrix RK = Rt * S.K;
-      S.P = st.Q;
-      S.P.diagonal() += bound_weight(S.xl) + bound_weight(S.xu);
-      S.P.noalias() += S.K.transpose() * RK;
-      S.P.noalias() += Acl.transpose() * PAcl;
-      for (int i = 0; i < S.t.size(); ++i) {
-        StateVector ci = st.G.row(i).transpose();
-        ci.noalias() += S.K.transpose() * st.D.row(i).transpose();
-        S.P.noalias() += (S.d_eff(i) * ci) * ci.transpose();
-      }
-      S.P = 0.5 * (S.P + S.P.transpose()).eval();
-      if (!S.P.allFinite()) return false;
+    Y.rightCols<kStates>().noalias() = Ln.transpose().lazyProduct(st.A);
+    StageKkt& M = S.Lm;
+    M.noalias() = Y.transpose().lazyProduct(Y);
+    if (eq) {
+      const InputSquare HT = S.Ht.lazyProduct(S.T);
+      M.topLeftCorner<kInputs, kInputs>().noalias() += S.T.transpose().lazyProduct(HT);
+      M.bottomLeftCorner<kStates, kInputs>().noalias() += S.St.transpose().lazyProduct(S.T);
     } else {
-      S.M.setZero();
-      S.K.setZero();
+      M.topLeftCorner<kInputs, kInputs>() += S.Ht;
+      M.bottomLeftCorner<kStates, kInputs>() += S.St.transpose();
     }
+    auto Mxx = M.bottomRightCorner<kStates, kStates>();
+    Mxx += st.Q;
+    Mxx.diagonal() += bound_weight(S.xl) + bound_weight(S.xu);
+    if (ng > 0) Mxx.noalias() += st.G.transpose().lazyProduct(S.DG);
+    // Inputs fixed by the equality: unit pivot, no coupling.
+    for (int j = S.nz; j < kInputs; ++j) {
+      M.row(j).setZero();
+      M.col(j).setZero();
+      M(j, j) = 1.0;
+    }
+    if (!M.allFinite()) return false;
+    const StageKkt M0 = M;
+    if (!psd_cholesky<kInputs + kStates>(M, kInputs)) {
+      // Rounding can cost a positive definite input block (condition 1e16 near convergence) its
+      // last pivot: retry once with a relative shift on it; an indefinite R still fails.
+      M = M0;
+      M.diagonal().head<kInputs>().array() +=
+          1e-12 * M0.diagonal().head<kInputs>().cwiseAbs().maxCoeff();
+      if (!psd_cholesky<kInputs + kStates>(M, kInputs)) return false;
+    }
+    S.L = M.bottomRightCorner<kStates, kStates>().triangularView<Eigen::Lower>();
   }
   return true;
 }
@@ -564,10 +597,10 @@ void RiccatiIpm::build_rhs(const ocp::OcpQp& qp, double sigma_mu) {
       }
     }
     S.rhs_x = S.grad_x + S.xu.beta - S.xl.beta;
-    if (ng > 0) S.rhs_x.noalias() += st.G.transpose() * S.beta_eff;
+    if (ng > 0) S.rhs_x.noalias() += st.G.transpose().lazyProduct(S.beta_eff);
     if (k < N_) {
       S.rhs_u = S.grad_u + S.uu.beta - S.ul.beta;
-      if (ng > 0) S.rhs_u.noalias() += st.D.transpose() * S.beta_eff;
+      if (ng > 0) S.rhs_u.noalias() += st.D.transpose().lazyProduct(S.beta_eff);
       S.rhs_dyn = S.r_dyn;
       S.rhs_eq = S.r_eq;
     }
@@ -583,45 +616,63 @@ void RiccatiIpm::apply_hessian(const ocp::OcpQp& qp, int k, StateVector& hx,
                                InputVector& hu) const {
   const ocp::Stage& st = qp.stages[k];
   const StageWork& S = stages_[k];
-  hx.noalias() = st.Q * S.dx;
+  hx.noalias() = st.Q.lazyProduct(S.dx);
   hx += (bound_weight(S.xl) + bound_weight(S.xu)).cwiseProduct(S.dx);
   const int ng = static_cast<int>(S.t.size());
   if (k < N_) {
-    hu.noalias() = st.R * S.du;
+    hu.noalias() = st.R.lazyProduct(S.du);
     hu += (bound_weight(S.ul) + bound_weight(S.uu)).cwiseProduct(S.du);
   } else {
     hu.setZero();
   }
   if (ng > 0) {
-    ocp::GeneralVector adz = st.G * S.dx;
-    if (k < N_) adz.noalias() += st.D * S.du;
+    ocp::GeneralVector adz = st.G.lazyProduct(S.dx);
+    if (k < N_) adz.noalias() += st.D.lazyProduct(S.du);
     adz = adz.cwiseProduct(S.d_eff);
-    hx.noalias() += st.G.transpose() * adz;
-    if (k < N_) hu.noalias() += st.D.transpose() * adz;
+    hx.noalias() += st.G.transpose().lazyProduct(adz);
+    if (k < N_) hu.noalias() += st.D.transpose().lazyProduct(adz);
   }
   if (k == N_ && terminal_.active) {
-    hx.noalias() += (2.0 * terminal_.lam) * (qp.terminal.P * S.dx);
+    hx.noalias() += (2.0 * terminal_.lam) * (qp.terminal.P.lazyProduct(S.dx));
     hx += (terminal_.lam / terminal_.t * terminal_.grad.dot(S.dx)) * terminal_.grad;
   }
 }
 
-void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp) {
-  // Backward vector pass.
+void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp, bool with_nu) {
+  // Backward vector pass with the square-root factors of factorize(). The inputs fixed by the
+  // equality, du_p = Yb R^-T (-rhs_eq), enter as an offset of the dynamics and the gradients.
   stages_[N_].p = stages_[N_].rhs_x;
   for (int k = N_ - 1; k >= 0; --k) {
     const ocp::Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
     const StageWork& Sn = stages_[k + 1];
-    StateVector v = Sn.p;
-    v.noalias() += Sn.P * S.rhs_dyn;
-    S.gk = S.rhs_u;
-    S.gk.noalias() += st.B.transpose() * v;
-    S.kff.noalias() = S.W * S.gk;
-    if (S.nu.size() > 0) S.kff.noalias() -= S.Z * S.rhs_eq;  // E du = -rhs_eq
+    const bool eq = S.nz < kInputs;
+    StateVector c = S.rhs_dyn;
+    if (eq) {
+      S.du_p.noalias() = -(S.Yb.lazyProduct(S.RinvT.lazyProduct(S.rhs_eq)));
+      c.noalias() += st.B.lazyProduct(S.du_p);
+    }
+    // vbar = p_{k+1} + P_{k+1} c, P = L L'.
+    const StateVector Ltc = Sn.L.transpose().lazyProduct(c);
+    StateVector vbar = Sn.p;
+    vbar.noalias() += Sn.L.lazyProduct(Ltc);
+    InputVector gu = S.rhs_u;
+    gu.noalias() += st.B.transpose().lazyProduct(vbar);
+    if (eq) gu.noalias() += S.Ht.lazyProduct(S.du_p);
+    InputVector gw;
+    if (eq) {
+      gw.noalias() = S.T.transpose().lazyProduct(gu);
+      gw.tail(kInputs - S.nz).setZero();
+    } else {
+      gw = gu;
+    }
+    const auto Lv = S.Lm.topLeftCorner<kInputs, kInputs>();
+    S.lw = Lv.triangularView<Eigen::Lower>().solve(gw);
     if (k >= 1) {
       S.p = S.rhs_x;
-      S.p.noalias() += st.A.transpose() * v;
-      S.p.noalias() += S.M.transpose() * S.kff;
+      S.p.noalias() += st.A.transpose().lazyProduct(vbar);
+      if (eq) S.p.noalias() += S.St.transpose().lazyProduct(S.du_p);
+      S.p.noalias() -= S.Lm.bottomLeftCorner<kStates, kInputs>().lazyProduct(S.lw);
     }
   }
   // Forward pass: dx_0 = 0 (x_0 = x0 always holds); pi_k = P_{k+1} dx_{k+1} + p_{k+1}.
@@ -630,15 +681,28 @@ void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp) {
     const ocp::Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
     StageWork& Sn = stages_[k + 1];
-    S.du = S.kff;
-    if (k >= 1) S.du.noalias() += S.K * S.dx;
+    const bool eq = S.nz < kInputs;
+    InputVector rw = S.lw;
+    if (k >= 1) rw.noalias() += S.Lm.bottomLeftCorner<kStates, kInputs>().transpose().lazyProduct(S.dx);
+    const InputVector dw = -(S.Lm.topLeftCorner<kInputs, kInputs>()
+                                 .triangularView<Eigen::Lower>()
+                                 .transpose()
+                                 .solve(rw));
+    if (eq) {
+      S.du = S.du_p;
+      S.du.noalias() += S.T.leftCols(S.nz).lazyProduct(dw.head(S.nz));
+    } else {
+      S.du = dw;
+    }
     Sn.dx = S.rhs_dyn;
-    Sn.dx.noalias() += st.A * S.dx;
-    Sn.dx.noalias() += st.B * S.du;
+    Sn.dx.noalias() += st.A.lazyProduct(S.dx);
+    Sn.dx.noalias() += st.B.lazyProduct(S.du);
+    const StateVector Ltdx = Sn.L.transpose().lazyProduct(Sn.dx);
     S.pi_lin = Sn.p;
-    S.pi_lin.noalias() += Sn.P * Sn.dx;
+    S.pi_lin.noalias() += Sn.L.lazyProduct(Ltdx);
   }
   stages_[N_].du.setZero();
+  if (!with_nu) return;
   // nu from the stage's u-stationarity (least squares on range(E')).
   for (int k = 0; k < N_; ++k) {
     StageWork& S = stages_[k];
@@ -647,8 +711,8 @@ void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp) {
     InputVector hu;
     apply_hessian(qp, k, hx, hu);
     hu += S.rhs_u;
-    hu.noalias() += qp.stages[k].B.transpose() * S.pi_lin;
-    S.nu_lin.noalias() = -S.Rinv * (S.Yb.transpose() * hu);
+    hu.noalias() += qp.stages[k].B.transpose().lazyProduct(S.pi_lin);
+    S.nu_lin.noalias() = -S.Rinv * (S.Yb.transpose().lazyProduct(hu));
   }
 }
 
@@ -663,19 +727,19 @@ double RiccatiIpm::condensed_residual(const ocp::OcpQp& qp) {
     apply_hessian(qp, k, hx, hu);
     if (k >= 1) {
       S.rhs_x += hx - stages_[k - 1].pi_lin;
-      if (k < N_) S.rhs_x.noalias() += st.A.transpose() * S.pi_lin;
+      if (k < N_) S.rhs_x.noalias() += st.A.transpose().lazyProduct(S.pi_lin);
       res = std::max(res, inf_norm(S.rhs_x));
     }
     if (k < N_) {
       S.rhs_u += hu;
-      S.rhs_u.noalias() += st.B.transpose() * S.pi_lin;
+      S.rhs_u.noalias() += st.B.transpose().lazyProduct(S.pi_lin);
       if (S.nu.size() > 0) {
-        S.rhs_u.noalias() += st.E.transpose() * S.nu_lin;
-        S.rhs_eq.noalias() += st.E * S.du;
+        S.rhs_u.noalias() += st.E.transpose().lazyProduct(S.nu_lin);
+        S.rhs_eq.noalias() += st.E.lazyProduct(S.du);
         res = std::max(res, inf_norm(S.rhs_eq));
       }
-      S.rhs_dyn.noalias() += st.A * S.dx;
-      S.rhs_dyn.noalias() += st.B * S.du;
+      S.rhs_dyn.noalias() += st.A.lazyProduct(S.dx);
+      S.rhs_dyn.noalias() += st.B.lazyProduct(S.du);
       S.rhs_dyn -= stages_[k + 1].dx;
       res = std::max({res, inf_norm(S.rhs_u), inf_norm(S.rhs_dyn)});
     }
@@ -693,8 +757,8 @@ void RiccatiIpm::recover_inequalities(const ocp::OcpQp& qp) {
     bound_recover(S.uu, S.du, 1.0);
     const int ng = static_cast<int>(S.t.size());
     if (ng == 0) continue;
-    ocp::GeneralVector adz = st.G * S.dx;
-    if (k < N_) adz.noalias() += st.D * S.du;
+    ocp::GeneralVector adz = st.G.lazyProduct(S.dx);
+    if (k < N_) adz.noalias() += st.D.lazyProduct(S.du);
     for (int i = 0; i < ng; ++i) {
       const double dg = S.lam(i) / S.t(i);
       if (S.soft_mask(i) > 0.0) {
@@ -722,7 +786,10 @@ void RiccatiIpm::recover_inequalities(const ocp::OcpQp& qp) {
 
 void RiccatiIpm::solve_newton(const ocp::OcpQp& qp, double sigma_mu, int refinement_passes) {
   build_rhs(qp, sigma_mu);
-  riccati_solve(qp);
+  // The predictor (no refinement) only needs the primal direction and the inequality
+  // multipliers for its step length: nu_lin is left out there.
+  const bool with_nu = refinement_passes > 0;
+  riccati_solve(qp, with_nu);
   // Iterative refinement on the condensed system (the Riccati solve is linear in its
   // right-hand side): near convergence lam / t reaches 1e10 and one pass leaves residuals of
   // eps * cond; each pass solves K dz = -residual with the same factors and adds dz.
@@ -738,7 +805,7 @@ void RiccatiIpm::solve_newton(const ocp::OcpQp& qp, double sigma_mu, int refinem
         S.acc_nu = S.nu_lin;
       }
       for (int pass = 0; pass < refinement_passes && res > target; ++pass) {
-        riccati_solve(qp);
+        riccati_solve(qp, true);
         for (int k = 0; k <= N_; ++k) {
           StageWork& S = stages_[k];
           S.acc_dx += S.dx;
@@ -872,7 +939,7 @@ void RiccatiIpm::write_solution(const ocp::OcpQp& qp, ocp::OcpSolution& sol) con
   }
   // Stationarity at x_0 defines lam0 (multiplier of x0 - x_0).
   StateVector lam0 = stages_[0].grad_x;
-  if (N_ > 0) lam0.noalias() += qp.stages[0].A.transpose() * stages_[0].pi;
+  if (N_ > 0) lam0.noalias() += qp.stages[0].A.transpose().lazyProduct(stages_[0].pi);
   sol.lam0 = lam0;
   sol.mu_terminal = terminal_.active ? terminal_.lam : 0.0;
 }
@@ -946,6 +1013,7 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
     // Complementarity is relative to the mean multiplier (Ipopt's s_c): it bounds the slack of
     // weakly active constraints, which one large multiplier elsewhere must not loosen.
     scale_iter_ = std::max(scale_dual_, n.multiplier_max);
+    if (getenv("RDBG")) fprintf(stderr, "it %d stat %.3e prim %.3e comp %.3e mu %.3e mmax %.3e\n", it, n.stationarity, n.primal, n.complementarity, n.mu, n.multiplier_max);
     const double scale_comp = std::max(scale_dual_, n.lam_mean);
     if (n.stationarity <= tol * scale_iter_ && n.primal <= tol * scale_primal_ &&
         n.complementarity <= tol * scale_comp) {

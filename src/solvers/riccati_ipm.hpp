@@ -18,7 +18,8 @@
 namespace quadmpc::solvers::QUADMPC_RICCATI_NS {
 
 using InputSquare = Eigen::Matrix<double, kInputs, kInputs>;
-using CrossMatrix = Eigen::Matrix<double, kInputs, kStates>;  ///< u-x blocks (S, M, K)
+using CrossMatrix = Eigen::Matrix<double, kInputs, kStates>;  ///< u-x blocks
+using StageKkt = Eigen::Matrix<double, kInputs + kStates, kInputs + kStates>;  ///< (w, x) x (w, x)
 using EqInputMatrix =
     Eigen::Matrix<double, Eigen::Dynamic, kInputs, 0, ocp::kMaxEquality, kInputs>;  ///< ne x nu
 using InputEqMatrix =
@@ -59,11 +60,18 @@ struct StageWork {
   // Newton system (condensed barrier terms and Riccati factors).
   ocp::GeneralVector d_eff, beta_eff, beta_g, beta_s, corr, corr_s;
   ocp::GeneralVector dt, dlam, ds, dlam_s;
-  StateMatrix P;  // cost-to-go Hessian of stage k
-  StateVector p;
-  CrossMatrix M, K;
-  InputSquare W;  // kff = W g + Z e_rhs
-  InputVector kff, gk;
+  // Square-root Riccati factors: Lm = chol of the stage Hessian over (w, x), w = T' u, with
+  // Lv = Lm(0:4, 0:4), Lxv = Lm(4:14, 0:4); L = chol(P_k) (for k = N: of the terminal Hessian).
+  StageKkt Lm;
+  StateMatrix L;
+  StateVector p;                   // linear term of the cost-to-go
+  InputSquare Ht;                  // R~: R + input barriers + D' d D
+  CrossMatrix St;                  // S~: D' d G
+  ocp::GeneralStateMatrix DG;      // diag(d_eff) G
+  ocp::GeneralInputMatrix DD;      // diag(d_eff) D
+  InputVector lw, du_p;            // Lv^-1 g_w; the inputs fixed by the equality
+  InputSquare T = InputSquare::Identity();  // [Zb Yb]: null(E) then range(E')
+  int nz = kInputs;                         // columns of Zb (free inputs)
   // Right-hand side of the condensed system (q_hat, r_hat, dynamics, equality residuals).
   StateVector rhs_x, rhs_dyn;
   InputVector rhs_u;
@@ -116,7 +124,8 @@ class RiccatiIpm {
   /// passes of iterative refinement on the condensed system.
   void solve_newton(const ocp::OcpQp& qp, double sigma_mu, int refinement_passes);
   void build_rhs(const ocp::OcpQp& qp, double sigma_mu);
-  void riccati_solve(const ocp::OcpQp& qp);         // rhs_* -> dx, du, pi_lin, nu_lin
+  /// rhs_* -> dx, du, pi_lin (and nu_lin when with_nu).
+  void riccati_solve(const ocp::OcpQp& qp, bool with_nu);
   double condensed_residual(const ocp::OcpQp& qp);  // rhs_* += K z (in place), its norm
   void apply_hessian(const ocp::OcpQp& qp, int k, StateVector& hx, InputVector& hu) const;
   void recover_inequalities(const ocp::OcpQp& qp);

@@ -19,9 +19,8 @@ namespace quadmpc::solvers {
 namespace {
 
 // The riccati backend's tolerance is relative to the cost gradients and multipliers (like
-// test::residual_scale); 1e-8 is what the condensed Riccati factorisation reaches reliably on
-// this library (tighter runs into its conditioning floor, lam / t ~ 1e13). Ipopt, the
-// reference, runs at 1e-10.
+// test::residual_scale); 1e-8 is the default of SolverSettings and what the loop uses. Ipopt,
+// the reference, runs at 1e-10.
 constexpr double kRiccatiTol = 1e-8;
 constexpr double kIpoptTol = 1e-10;
 // KKT residuals relative to test::residual_scale (1 + largest cost term or multiplier).
@@ -64,21 +63,9 @@ TEST_P(RiccatiLibrary, SolvesAndAgreesWithIpopt) {
     EXPECT_EQ(result.status, ex.expected_status) << result.detail;
     return;
   }
-  // Known limitation (see the report): here the barrier weights lam / t must reach ~1e13
-  // before the tolerance holds, beyond what the condensed (not square-root) Riccati
-  // factorisation resolves in double precision. The solver then stops with kIterationLimit
-  // and returns its best iterate, which must still be close.
-  const bool known_ill_conditioned = ex.name == "state_bounds_active_N30";
-  double u0_tol = 1e-5;
-  if (known_ill_conditioned && result.status == SolveStatus::kIterationLimit) {
-    std::printf("  %s: known ill-conditioned, best iterate kkt %.1e\n", ex.name.c_str(),
-                result.residuals.max());
-    expect_kkt(ex.qp, sol, result, 1e-4);
-    u0_tol = 1e-3;
-  } else {
-    ASSERT_EQ(result.status, SolveStatus::kSolved) << result.detail;
-    expect_kkt(ex.qp, sol, result);
-  }
+  ASSERT_EQ(result.status, SolveStatus::kSolved) << result.detail;
+  expect_kkt(ex.qp, sol, result);
+  const double u0_tol = 1e-5;
   if (ex.check) {
     EXPECT_EQ(ex.check(ex.qp, sol), "");
   }

@@ -64,6 +64,8 @@ class MpcController {
   /// The QP built at the last step (for recording and tests).
   const ocp::OcpQp& last_problem() const { return qp_; }
   const ocp::OcpSolution& last_solution() const { return solution_; }
+  /// The warm start passed to the last solve (null when it ran cold).
+  const ocp::OcpSolution* last_warm_start() const { return have_warm_ ? &warm_ : nullptr; }
   /// Fills qp for in (public so tests can check the formulation).
   void build(const MpcInput& in, ocp::OcpQp& qp) const;
   /// Replaces the backend (tests: fault injection).

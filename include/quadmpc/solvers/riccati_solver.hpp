@@ -32,9 +32,12 @@ struct RiccatiOptions {
   bool cold_start_lqr = true;
   double fraction_to_boundary = 0.995;  ///< step = min(1, tau * max step to the boundary)
   double initial_slack = 1.0;           ///< cold start: constraint slacks floored at this
-  double warm_slack = 1e-2;             ///< warm start: slacks floored at this
+  /// Warm start: slacks floored at warm_slack, multipliers warm_mu / slack. Measured on 100 QPs
+  /// recorded from the paper forest at N = 30 (warm start = the loop's shifted plan): mean
+  /// iterations 3.15 with (1e-2, 1e-2), 2.43 with (1e-4, 1e-3); see `quadmpc bench`.
+  double warm_slack = 1e-4;
   double initial_mu = 1.0;              ///< cold start: multipliers = initial_mu / slack
-  double warm_mu = 1e-2;                ///< warm start (primal only): multipliers = warm_mu / slack
+  double warm_mu = 1e-3;
   /// Multipliers beyond divergence_threshold * (1 + gradient scale) with the primal residual
   /// still unconverged are read as infeasibility (diverging dual = Farkas certificate).
   double divergence_threshold = 1e8;

@@ -1,0 +1,76 @@
+#pragma once
+// `quadmpc bench` (issue "Speed"): the QP backends timed on the same QPs recorded from closed-loop
+// runs, against the floor (one unconstrained Riccati solve of the same size), plus the whole
+// scenario end to end with each backend. A benchmark that prints figures, never a pass/fail test.
+// Nothing here prints.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "quadmpc/ocp/ocp_qp.hpp"
+#include "quadmpc/scenario/scenario.hpp"
+
+namespace quadmpc::app {
+
+struct BenchOptions {
+  std::vector<int> horizons{10, 30};  ///< both stage horizons set to each N in turn
+  int qps = 100;                      ///< recorded QPs per horizon (evenly spread over the run)
+  int repeats = 20;                   ///< timed solves per QP, riccati and floor (median kept)
+  int ipopt_repeats = 3;              ///< timed solves per QP, Ipopt (median kept)
+  int end_to_end_repeats = 3;         ///< whole-scenario runs per backend (median kept)
+};
+
+struct TimingStats {
+  double median_us = 0.0, p95_us = 0.0, mean_us = 0.0, max_us = 0.0;  ///< over the QPs [us]
+};
+
+struct HorizonBench {
+  int horizon = 0;
+  int qps = 0;
+  TimingStats ipopt, riccati, floor;
+  double mean_iterations_ipopt = 0.0, mean_iterations_riccati = 0.0;
+  int solved_ipopt = 0, solved_riccati = 0;  ///< status solved
+  int u0_agree = 0;              ///< QPs both solved with |u0_r - u0_i| <= 1e-5 max(1, |u0_i|)
+  double max_u0_difference = 0.0;  ///< the largest such relative difference (both solved)
+};
+
+struct EndToEnd {
+  std::string backend;
+  double wall_s = 0.0;      ///< median over the repeats: controller design + closed loop [s]
+  double loop_s = 0.0;      ///< median closed loop only (summary wall_time_s) [s]
+  int steps = 0;
+  bool reached_goal = false;
+  int collisions = 0;
+  double final_position_error = 0.0;  ///< [m]
+};
+
+struct BenchReport {
+  std::string scenario;
+  std::vector<HorizonBench> horizons;
+  std::vector<EndToEnd> end_to_end;  ///< ipopt, then riccati
+};
+
+/// One unconstrained finite-horizon Riccati solve (backward pass with the affine terms, forward
+/// rollout) on a QP's A, B, b, Q, q, R, r: the floor the structured backend is measured
+/// against. Workspace allocated once per horizon; returns u_0.
+class UnconstrainedRiccati {
+ public:
+  InputVector solve(const ocp::OcpQp& qp);
+
+ private:
+  std::vector<StateMatrix> P_;
+  std::vector<StateVector> p_;
+  std::vector<GainMatrix> K_;
+  std::vector<InputVector> k_;
+};
+
+/// Runs the benchmark on scenario s. progress (may be empty) gets one line per phase.
+BenchReport run_bench(const Scenario& s, const BenchOptions& options,
+                      const std::function<void(const std::string&)>& progress = {});
+
+std::string bench_text(const BenchReport& r);
+nlohmann::json bench_json(const BenchReport& r);
+
+}  // namespace quadmpc::app

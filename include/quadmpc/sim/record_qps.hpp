@@ -1,0 +1,25 @@
+#pragma once
+// QPs recorded from a real closed-loop run (issue "Speed": the shared QP library's recorded
+// half, and the benchmark's workload). Each is the problem exactly as the controller posed it
+// at that step, with the warm start it was given.
+#include <optional>
+#include <vector>
+
+#include "quadmpc/ocp/ocp_qp.hpp"
+#include "quadmpc/scenario/scenario.hpp"
+#include "quadmpc/sim/controller_design.hpp"
+
+namespace quadmpc::sim {
+
+struct RecordedQp {
+  int step = 0;                              ///< control step k (t = k dt)
+  int stage = 1;                             ///< MPC stage (1 or 2)
+  ocp::OcpQp qp;
+  std::optional<ocp::OcpSolution> warm_start;  ///< what the loop passed to the solver
+};
+
+/// Runs s in closed loop and keeps `count` of its QPs, evenly spread over the run's steps
+/// (first and last included; all of them when the run has fewer steps). count >= 1.
+std::vector<RecordedQp> record_qps(const Scenario& s, const ControllerDesign& design, int count);
+
+}  // namespace quadmpc::sim

@@ -1,0 +1,302 @@
+#include "quadmpc/app/bench.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include <Eigen/Cholesky>
+
+#include "quadmpc/sim/closed_loop.hpp"
+#include "quadmpc/sim/controller_design.hpp"
+#include "quadmpc/sim/record_qps.hpp"
+#include "quadmpc/solvers/qp_solver.hpp"
+
+namespace quadmpc::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kU0RelativeTolerance = 1e-5;
+
+double elapsed_us(Clock::time_point a) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - a).count();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+/// Nearest-rank percentile (p in (0, 100]).
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(v.size())));
+  return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
+}
+
+TimingStats stats(const std::vector<double>& per_qp_us) {
+  TimingStats t;
+  if (per_qp_us.empty()) return t;
+  t.median_us = median(per_qp_us);
+  t.p95_us = percentile(per_qp_us, 95.0);
+  double sum = 0.0;
+  for (double v : per_qp_us) sum += v;
+  t.mean_us = sum / static_cast<double>(per_qp_us.size());
+  t.max_us = *std::max_element(per_qp_us.begin(), per_qp_us.end());
+  return t;
+}
+
+std::string backend_name(SolverKind kind) { return kind == SolverKind::kIpopt ? "ipopt" : "riccati"; }
+
+Scenario with_horizon(Scenario s, int N) {
+  s.controller.stage1_horizon = N;
+  s.controller.stage2_horizon = N;
+  return s;
+}
+
+struct Timed {
+  double us = 0.0;  ///< median over the repeats
+  solvers::SolveResult result;
+};
+
+Timed time_solve(solvers::QpSolver& solver, const sim::RecordedQp& rec, ocp::OcpSolution& sol,
+                 int repeats) {
+  std::vector<double> t(static_cast<std::size_t>(repeats));
+  Timed out;
+  const ocp::OcpSolution* ws = rec.warm_start ? &*rec.warm_start : nullptr;
+  for (auto& ti : t) {
+    const auto a = Clock::now();
+    out.result = solver.solve(rec.qp, ws, sol);
+    ti = elapsed_us(a);
+  }
+  out.us = median(t);
+  return out;
+}
+
+EndToEnd end_to_end(const Scenario& base, SolverKind kind, int repeats) {
+  Scenario s = base;
+  s.controller.solver = kind;
+  EndToEnd e;
+  e.backend = backend_name(kind);
+  std::vector<double> wall, loop;
+  for (int i = 0; i < repeats; ++i) {
+    const auto a = Clock::now();
+    const sim::ControllerDesign design = sim::design_controller(s);
+    const sim::RunResult r = sim::run_closed_loop(s, design);
+    wall.push_back(elapsed_us(a) * 1e-6);
+    loop.push_back(r.summary.wall_time_s);
+    e.steps = r.summary.steps;
+    e.reached_goal = r.summary.reached_goal;
+    e.collisions = r.summary.collisions;
+    e.final_position_error = r.summary.final_position_error;
+  }
+  e.wall_s = median(wall);
+  e.loop_s = median(loop);
+  return e;
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+}  // namespace
+
+InputVector UnconstrainedRiccati::solve(const ocp::OcpQp& qp) {
+  const int N = qp.horizon;
+  const auto n1 = static_cast<std::size_t>(N + 1);
+  if (P_.size() < n1) {
+    P_.resize(n1);
+    p_.resize(n1);
+    K_.resize(n1);
+    k_.resize(n1);
+  }
+  // Backward: cost-to-go x'P x / 2 + p'x; u = K x + k. Fixed-size lazy products throughout.
+  P_[static_cast<std::size_t>(N)] = qp.stages[static_cast<std::size_t>(N)].Q;
+  p_[static_cast<std::size_t>(N)] = qp.stages[static_cast<std::size_t>(N)].q;
+  for (int k = N - 1; k >= 0; --k) {
+    const auto kk = static_cast<std::size_t>(k);
+    const ocp::Stage& st = qp.stages[kk];
+    const StateMatrix& Pn = P_[kk + 1];
+    StateVector v = p_[kk + 1];
+    v.noalias() += Pn.lazyProduct(st.b);
+    Eigen::Matrix<double, kInputs, kStates> BP;
+    BP.noalias() = st.B.transpose().lazyProduct(Pn);
+    InputWeightMatrix H = st.R;
+    H.noalias() += BP.lazyProduct(st.B);
+    GainMatrix M;
+    M.noalias() = BP.lazyProduct(st.A);
+    InputVector g = st.r;
+    g.noalias() += st.B.transpose().lazyProduct(v);
+    const Eigen::LLT<InputWeightMatrix> llt(H);
+    K_[kk] = -llt.solve(M);
+    k_[kk] = -llt.solve(g);
+    StateMatrix PA;
+    PA.noalias() = Pn.lazyProduct(st.A);
+    P_[kk] = st.Q;
+    P_[kk].noalias() += st.A.transpose().lazyProduct(PA);
+    P_[kk].noalias() += M.transpose().lazyProduct(K_[kk]);
+    p_[kk] = st.q;
+    p_[kk].noalias() += st.A.transpose().lazyProduct(v);
+    p_[kk].noalias() += M.transpose().lazyProduct(k_[kk]);
+  }
+  // Forward rollout.
+  StateVector x = qp.x0;
+  InputVector u0 = InputVector::Zero();
+  for (int k = 0; k < N; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    const ocp::Stage& st = qp.stages[kk];
+    InputVector u = k_[kk];
+    u.noalias() += K_[kk].lazyProduct(x);
+    if (k == 0) u0 = u;
+    StateVector xn = st.b;
+    xn.noalias() += st.A.lazyProduct(x);
+    xn.noalias() += st.B.lazyProduct(u);
+    x = xn;
+  }
+  return u0;
+}
+
+BenchReport run_bench(const Scenario& s, const BenchOptions& o,
+                      const std::function<void(const std::string&)>& progress) {
+  BenchReport report;
+  report.scenario = s.name;
+  const auto say = [&](const std::string& line) {
+    if (progress) progress(line);
+  };
+  solvers::SolverSettings settings;
+  settings.max_iterations = s.controller.max_iterations;
+  for (const int N : o.horizons) {
+    const Scenario sN = with_horizon(s, N);
+    say("recording " + std::to_string(o.qps) + " QPs at N = " + std::to_string(N) + " (" +
+        backend_name(sN.controller.solver) + " in the loop)");
+    const sim::ControllerDesign design = sim::design_controller(sN);
+    const std::vector<sim::RecordedQp> qps = sim::record_qps(sN, design, o.qps);
+
+    HorizonBench h;
+    h.horizon = N;
+    h.qps = static_cast<int>(qps.size());
+    auto ipopt = solvers::make_solver(SolverKind::kIpopt, settings);
+    auto riccati = solvers::make_solver(SolverKind::kRiccati, settings);
+    UnconstrainedRiccati floor;
+    std::vector<double> t_ipopt, t_riccati, t_floor;
+    double it_i = 0.0, it_r = 0.0;
+    ocp::OcpSolution sol_i, sol_r;
+    say("timing Ipopt, riccati and the floor on them");
+    for (const auto& rec : qps) {
+      const Timed ti = time_solve(*ipopt, rec, sol_i, o.ipopt_repeats);
+      const Timed tr = time_solve(*riccati, rec, sol_r, o.repeats);
+      std::vector<double> tf(static_cast<std::size_t>(o.repeats));
+      volatile double sink = 0.0;
+      for (auto& t : tf) {
+        const auto a = Clock::now();
+        sink = sink + floor.solve(rec.qp)(0);
+        t = elapsed_us(a);
+      }
+      t_ipopt.push_back(ti.us);
+      t_riccati.push_back(tr.us);
+      t_floor.push_back(median(tf));
+      it_i += ti.result.iterations;
+      it_r += tr.result.iterations;
+      h.solved_ipopt += ti.result.ok();
+      h.solved_riccati += tr.result.ok();
+      if (ti.result.ok() && tr.result.ok()) {
+        const double d = (sol_r.u[0] - sol_i.u[0]).lpNorm<Eigen::Infinity>() /
+                         std::max(1.0, sol_i.u[0].lpNorm<Eigen::Infinity>());
+        h.max_u0_difference = std::max(h.max_u0_difference, d);
+        h.u0_agree += d <= kU0RelativeTolerance;
+      }
+    }
+    const double n = std::max<double>(1.0, static_cast<double>(qps.size()));
+    h.mean_iterations_ipopt = it_i / n;
+    h.mean_iterations_riccati = it_r / n;
+    h.ipopt = stats(t_ipopt);
+    h.riccati = stats(t_riccati);
+    h.floor = stats(t_floor);
+    report.horizons.push_back(h);
+  }
+  say("whole scenario end to end with each backend");
+  report.end_to_end.push_back(end_to_end(s, SolverKind::kIpopt, o.end_to_end_repeats));
+  report.end_to_end.push_back(end_to_end(s, SolverKind::kRiccati, o.end_to_end_repeats));
+  return report;
+}
+
+std::string bench_text(const BenchReport& r) {
+  std::string out = "quadmpc bench: " + r.scenario +
+                    " (times per QP in microseconds: the median over repeats of one QP, then the "
+                    "median and p95 over the recorded QPs)\n";
+  for (const auto& h : r.horizons) {
+    out += "N = " + std::to_string(h.horizon) + ": " + std::to_string(h.qps) +
+           " recorded QPs, solved ipopt " + std::to_string(h.solved_ipopt) + ", riccati " +
+           std::to_string(h.solved_riccati) + "; u0 agrees to 1e-5 on " +
+           std::to_string(h.u0_agree) + " (largest relative difference " +
+           fmt("%.1e", h.max_u0_difference) + ")\n";
+    const auto line = [&](const char* name, const TimingStats& t, double iterations) {
+      out += std::string("  ") + name + fmt("%12.1f", t.median_us) + fmt("%12.1f", t.p95_us) +
+             fmt("%12.1f", t.mean_us) + fmt("%12.1f", t.max_us) +
+             (iterations >= 0 ? fmt("%10.2f", iterations) : std::string("         -")) + "\n";
+    };
+    out += "  backend        median         p95        mean         max  mean iter\n";
+    line("ipopt   ", h.ipopt, h.mean_iterations_ipopt);
+    line("riccati ", h.riccati, h.mean_iterations_riccati);
+    line("floor   ", h.floor, -1.0);
+    out += "  ratio ipopt/riccati: median " + fmt("%.1f", h.ipopt.median_us / h.riccati.median_us) +
+           "x, p95 " + fmt("%.1f", h.ipopt.p95_us / h.riccati.p95_us) +
+           "x; riccati/floor: median " + fmt("%.1f", h.riccati.median_us / h.floor.median_us) +
+           ", p95 " + fmt("%.1f", h.riccati.p95_us / h.floor.p95_us) + "\n";
+  }
+  out += "whole scenario (controller design + closed loop, median of runs):\n";
+  for (const auto& e : r.end_to_end) {
+    out += "  " + e.backend + ": " + fmt("%.4f", e.wall_s) +
+           " s (loop " + fmt("%.4f", e.loop_s) + " s), " + std::to_string(e.steps) + " steps, goal " +
+           (e.reached_goal ? "yes" : "no") + ", collisions " + std::to_string(e.collisions) +
+           ", final error " + fmt("%.2e", e.final_position_error) + " m\n";
+  }
+  if (r.end_to_end.size() == 2 && r.end_to_end[1].wall_s > 0.0) {
+    out += "  ratio ipopt/riccati: " + fmt("%.1f", r.end_to_end[0].wall_s / r.end_to_end[1].wall_s) +
+           "x (loop only " + fmt("%.1f", r.end_to_end[0].loop_s / r.end_to_end[1].loop_s) + "x)\n";
+  }
+  return out;
+}
+
+nlohmann::json bench_json(const BenchReport& r) {
+  nlohmann::json j;
+  j["scenario"] = r.scenario;
+  const auto timing = [](const TimingStats& t) {
+    return nlohmann::json{{"median_us", t.median_us}, {"p95_us", t.p95_us}, {"mean_us", t.mean_us},
+                          {"max_us", t.max_us}};
+  };
+  j["horizons"] = nlohmann::json::array();
+  for (const auto& h : r.horizons) {
+    j["horizons"].push_back({{"horizon", h.horizon},
+                             {"qps", h.qps},
+                             {"ipopt", timing(h.ipopt)},
+                             {"riccati", timing(h.riccati)},
+                             {"floor", timing(h.floor)},
+                             {"mean_iterations_ipopt", h.mean_iterations_ipopt},
+                             {"mean_iterations_riccati", h.mean_iterations_riccati},
+                             {"solved_ipopt", h.solved_ipopt},
+                             {"solved_riccati", h.solved_riccati},
+                             {"u0_agree", h.u0_agree},
+                             {"max_u0_difference", h.max_u0_difference},
+                             {"ratio_ipopt_riccati_median", h.ipopt.median_us / h.riccati.median_us},
+                             {"ratio_riccati_floor_median", h.riccati.median_us / h.floor.median_us}});
+  }
+  j["end_to_end"] = nlohmann::json::array();
+  for (const auto& e : r.end_to_end) {
+    j["end_to_end"].push_back({{"backend", e.backend},
+                               {"wall_s", e.wall_s},
+                               {"loop_s", e.loop_s},
+                               {"steps", e.steps},
+                               {"reached_goal", e.reached_goal},
+                               {"collisions", e.collisions},
+                               {"final_position_error", e.final_position_error}});
+  }
+  return j;
+}
+
+}  // namespace quadmpc::app
