@@ -527,17 +527,27 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
       S.St.setZero();
     }
 
-    // Y = L'[B T  A] and M = RSQ + Y'Y (lower triangle is what the factorisation reads).
-    Eigen::Matrix<double, kStates, kInputs + kStates> Y;
+    // Y = L'[B T  A] and M = RSQ + Y'Y; only the lower triangle is formed (and read by the
+    // factorisation). At k = 0 the state block is not needed (dx_0 = 0).
+    const bool with_x = k >= 1;
+    InputMatrix Yw;
+    StateMatrix Yx;
     if (eq) {
       const InputMatrix BT = st.B.lazyProduct(S.T);
-      Y.leftCols<kInputs>().noalias() = Ln.transpose().lazyProduct(BT);
+      Yw.noalias() = Ln.transpose().lazyProduct(BT);
     } else {
-      Y.leftCols<kInputs>().noalias() = Ln.transpose().lazyProduct(st.B);
+      Yw.noalias() = Ln.transpose().lazyProduct(st.B);
     }
-    Y.rightCols<kStates>().noalias() = Ln.transpose().lazyProduct(st.A);
     StageKkt& M = S.Lm;
-    M.noalias() = Y.transpose().lazyProduct(Y);
+    M.topLeftCorner<kInputs, kInputs>().noalias() = Yw.transpose().lazyProduct(Yw);
+    if (with_x) {
+      Yx.noalias() = Ln.transpose().lazyProduct(st.A);
+      M.bottomLeftCorner<kStates, kInputs>().noalias() = Yx.transpose().lazyProduct(Yw);
+      M.bottomRightCorner<kStates, kStates>().noalias() = Yx.transpose().lazyProduct(Yx);
+    } else {
+      M.bottomLeftCorner<kStates, kInputs>().setZero();
+      M.bottomRightCorner<kStates, kStates>().setIdentity();
+    }
     if (eq) {
       const InputSquare HT = S.Ht.lazyProduct(S.T);
       M.topLeftCorner<kInputs, kInputs>().noalias() += S.T.transpose().lazyProduct(HT);
@@ -546,10 +556,14 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
       M.topLeftCorner<kInputs, kInputs>() += S.Ht;
       M.bottomLeftCorner<kStates, kInputs>() += S.St.transpose();
     }
-    auto Mxx = M.bottomRightCorner<kStates, kStates>();
-    Mxx += st.Q;
-    Mxx.diagonal() += bound_weight(S.xl) + bound_weight(S.xu);
-    if (ng > 0) Mxx.noalias() += st.G.transpose().lazyProduct(S.DG);
+    if (with_x) {
+      auto Mxx = M.bottomRightCorner<kStates, kStates>();
+      Mxx += st.Q;
+      Mxx.diagonal() += bound_weight(S.xl) + bound_weight(S.xu);
+      if (ng > 0) Mxx.noalias() += st.G.transpose().lazyProduct(S.DG);
+    } else {
+      M.bottomLeftCorner<kStates, kInputs>().setZero();  // no coupling to the fixed x_0
+    }
     // Inputs fixed by the equality: unit pivot, no coupling.
     for (int j = S.nz; j < kInputs; ++j) {
       M.row(j).setZero();
@@ -557,13 +571,16 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
       M(j, j) = 1.0;
     }
     if (!M.allFinite()) return false;
-    const StageKkt M0 = M;
+    const InputSquare Mww = M.topLeftCorner<kInputs, kInputs>();
+    const Eigen::Matrix<double, kStates, kInputs> Mxw = M.bottomLeftCorner<kStates, kInputs>();
     if (!psd_cholesky<kInputs + kStates>(M, kInputs)) {
       // Rounding can cost a positive definite input block (condition 1e16 near convergence) its
-      // last pivot: retry once with a relative shift on it; an indefinite R still fails.
-      M = M0;
-      M.diagonal().head<kInputs>().array() +=
-          1e-12 * M0.diagonal().head<kInputs>().cwiseAbs().maxCoeff();
+      // last pivot: retry once with a relative shift on it; an indefinite R still fails. A
+      // failed input pivot stops the factorisation before any state column is touched, so only
+      // the input columns need their unfactored values back.
+      M.topLeftCorner<kInputs, kInputs>() = Mww;
+      M.bottomLeftCorner<kStates, kInputs>() = Mxw;
+      M.diagonal().head<kInputs>().array() += 1e-12 * Mww.diagonal().cwiseAbs().maxCoeff();
       if (!psd_cholesky<kInputs + kStates>(M, kInputs)) return false;
     }
     S.L = M.bottomRightCorner<kStates, kStates>().triangularView<Eigen::Lower>();

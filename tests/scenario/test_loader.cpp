@@ -161,7 +161,7 @@ TEST(RoundTrip, WritesEveryKey) {
        {"name:", "seed:", "duration:", "gravity:", "vehicle:", "mass:", "arm_length:", "inertia:",
         "yaw_moment_coefficient:", "radius:", "start:", "position:", "goal:", "tolerance:", "obstacles: []",
         "wind:", "acceleration:", "noise:", "position_std:", "other_std:", "plant:", "substeps:",
-        "controller:", "dt:", "discretization: zoh", "solver: ipopt", "stage1:", "horizon:", "stage2:",
+        "controller:", "dt:", "discretization: zoh", "solver: riccati", "stage1:", "horizon:", "stage2:",
         "terminal_level:", "weights:", "position_xy:", "position_z:", "velocity:", "angle:",
         "angular_rate:", "input:", "max_tilt:", "obstacle_margin:", "random_tilt:", "soft_penalty:",
         "stage2_switch_margin:", "max_iterations:", "observer:", "eigenvalues:"})

@@ -1,5 +1,5 @@
 // Acceptance of the closed loop on the shipped scenarios (issue "The closed loop"), and the
-// determinism of a run. Each test runs a whole scenario, a few seconds with Ipopt.
+// determinism of a run. Each test runs a whole scenario (the default backend, riccati).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -56,7 +56,7 @@ struct FaultInjectionConfig {
 struct ControllerConfig {
   double dt = 0.1;                                      ///< control period [s]
   Discretization discretization = Discretization::kZoh;  ///< zoh (default) or euler (paper)
-  SolverKind solver = SolverKind::kIpopt;
+  SolverKind solver = SolverKind::kRiccati;  ///< riccati (default) or ipopt (the reference)
   int stage1_horizon = 10;           ///< N1, steps
   int stage2_horizon = 30;           ///< N2, steps
   double stage2_terminal_level = 0.01;  ///< c in e'Pe <= c (paper: 0.01)

@@ -26,7 +26,7 @@ plant:
 controller:
   dt: 0.1
   discretization: zoh
-  solver: ipopt
+  solver: riccati
   stage1:
     horizon: 10
   stage2:
@@ -52,3 +52,17 @@ controller:
 observer:
   eigenvalues: [-0.1, -0.1, -0.1, -0.03, -0.03, -0.03, 0.3, 0.3, 0.6, 0.6, -0.05, -0.05, -0.05]
   design: place
+forest:
+  enabled: false
+  count: [6, 12]
+  radius: [0.3, 0.6]
+  spacing: 0.5
+  corridor_width: 1
+  corridor_segments: 4
+  corridor_lateral: 1.5
+  length: 10
+  width: 10
+  goal_y: [-1.5, 1.5]
+  altitude: 1
+  endpoint_clearance: 1
+  wind: [0, 0]

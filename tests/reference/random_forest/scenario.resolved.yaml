@@ -36,7 +36,7 @@ plant:
 controller:
   dt: 0.1
   discretization: zoh
-  solver: ipopt
+  solver: riccati
   stage1:
     horizon: 10
   stage2:
