@@ -527,63 +527,64 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
       S.St.setZero();
     }
 
-    // Y = L'[B T  A] and M = RSQ + Y'Y; only the lower triangle is formed (and read by the
-    // factorisation). At k = 0 the state block is not needed (dx_0 = 0).
+    // Y = L'[B T  A] and M = RSQ + Y'Y in blocks: Mww (inputs), Mxw, Mxx. At k = 0 the state
+    // blocks are not needed (dx_0 = 0).
     const bool with_x = k >= 1;
     InputMatrix Yw;
-    StateMatrix Yx;
     if (eq) {
       const InputMatrix BT = st.B.lazyProduct(S.T);
       Yw.noalias() = Ln.transpose().lazyProduct(BT);
     } else {
       Yw.noalias() = Ln.transpose().lazyProduct(st.B);
     }
-    StageKkt& M = S.Lm;
-    M.topLeftCorner<kInputs, kInputs>().noalias() = Yw.transpose().lazyProduct(Yw);
-    if (with_x) {
-      Yx.noalias() = Ln.transpose().lazyProduct(st.A);
-      M.bottomLeftCorner<kStates, kInputs>().noalias() = Yx.transpose().lazyProduct(Yw);
-      M.bottomRightCorner<kStates, kStates>().noalias() = Yx.transpose().lazyProduct(Yx);
-    } else {
-      M.bottomLeftCorner<kStates, kInputs>().setZero();
-      M.bottomRightCorner<kStates, kStates>().setIdentity();
-    }
+    InputSquare Mww;
+    Mww.noalias() = Yw.transpose().lazyProduct(Yw);
     if (eq) {
       const InputSquare HT = S.Ht.lazyProduct(S.T);
-      M.topLeftCorner<kInputs, kInputs>().noalias() += S.T.transpose().lazyProduct(HT);
-      M.bottomLeftCorner<kStates, kInputs>().noalias() += S.St.transpose().lazyProduct(S.T);
+      Mww.noalias() += S.T.transpose().lazyProduct(HT);
     } else {
-      M.topLeftCorner<kInputs, kInputs>() += S.Ht;
-      M.bottomLeftCorner<kStates, kInputs>() += S.St.transpose();
-    }
-    if (with_x) {
-      auto Mxx = M.bottomRightCorner<kStates, kStates>();
-      Mxx += st.Q;
-      Mxx.diagonal() += bound_weight(S.xl) + bound_weight(S.xu);
-      if (ng > 0) Mxx.noalias() += st.G.transpose().lazyProduct(S.DG);
-    } else {
-      M.bottomLeftCorner<kStates, kInputs>().setZero();  // no coupling to the fixed x_0
+      Mww += S.Ht;
     }
     // Inputs fixed by the equality: unit pivot, no coupling.
     for (int j = S.nz; j < kInputs; ++j) {
-      M.row(j).setZero();
-      M.col(j).setZero();
-      M(j, j) = 1.0;
+      Mww.row(j).setZero();
+      Mww.col(j).setZero();
+      Mww(j, j) = 1.0;
     }
-    if (!M.allFinite()) return false;
-    const InputSquare Mww = M.topLeftCorner<kInputs, kInputs>();
-    const Eigen::Matrix<double, kStates, kInputs> Mxw = M.bottomLeftCorner<kStates, kInputs>();
-    if (!psd_cholesky<kInputs + kStates>(M, kInputs)) {
+    if (!Mww.allFinite()) return false;
+    S.Lv = Mww;
+    if (!psd_cholesky<kInputs>(S.Lv, kInputs)) {
       // Rounding can cost a positive definite input block (condition 1e16 near convergence) its
-      // last pivot: retry once with a relative shift on it; an indefinite R still fails. A
-      // failed input pivot stops the factorisation before any state column is touched, so only
-      // the input columns need their unfactored values back.
-      M.topLeftCorner<kInputs, kInputs>() = Mww;
-      M.bottomLeftCorner<kStates, kInputs>() = Mxw;
-      M.diagonal().head<kInputs>().array() += 1e-12 * Mww.diagonal().cwiseAbs().maxCoeff();
-      if (!psd_cholesky<kInputs + kStates>(M, kInputs)) return false;
+      // last pivot: retry once with a relative shift; an indefinite R still fails.
+      S.Lv = Mww;
+      S.Lv.diagonal().array() += 1e-12 * Mww.diagonal().cwiseAbs().maxCoeff();
+      if (!psd_cholesky<kInputs>(S.Lv, kInputs)) return false;
     }
-    S.L = M.bottomRightCorner<kStates, kStates>().triangularView<Eigen::Lower>();
+    if (!with_x) continue;
+
+    StateMatrix Yx;
+    Yx.noalias() = Ln.transpose().lazyProduct(st.A);
+    Eigen::Matrix<double, kStates, kInputs> Mxw;
+    Mxw.noalias() = Yx.transpose().lazyProduct(Yw);
+    if (eq) {
+      Mxw.noalias() += S.St.transpose().lazyProduct(S.T);
+    } else {
+      Mxw += S.St.transpose();
+    }
+    for (int j = S.nz; j < kInputs; ++j) Mxw.col(j).setZero();
+    // Lxv = Mxw Lv^-T (column by column), then the Schur complement P_k = Mxx - Lxv Lxv'.
+    for (int j = 0; j < kInputs; ++j) {
+      StateVector c = Mxw.col(j);
+      for (int l = 0; l < j; ++l) c -= S.Lv(j, l) * S.Lxv.col(l);
+      S.Lxv.col(j) = c / S.Lv(j, j);
+    }
+    StateMatrix Mxx = st.Q;
+    Mxx.diagonal() += bound_weight(S.xl) + bound_weight(S.xu);
+    Mxx.noalias() += Yx.transpose().lazyProduct(Yx);
+    if (ng > 0) Mxx.noalias() += st.G.transpose().lazyProduct(S.DG);
+    Mxx.noalias() -= S.Lxv.lazyProduct(S.Lxv.transpose());
+    if (!Mxx.allFinite() || !psd_cholesky<kStates>(Mxx, 0)) return false;
+    S.L = Mxx.triangularView<Eigen::Lower>();
   }
   return true;
 }
@@ -683,13 +684,17 @@ void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp, bool with_nu) {
     } else {
       gw = gu;
     }
-    const auto Lv = S.Lm.topLeftCorner<kInputs, kInputs>();
-    S.lw = Lv.triangularView<Eigen::Lower>().solve(gw);
+    // lw = Lv^-1 gw (forward substitution).
+    for (int j = 0; j < kInputs; ++j) {
+      double v = gw(j);
+      for (int l = 0; l < j; ++l) v -= S.Lv(j, l) * S.lw(l);
+      S.lw(j) = v / S.Lv(j, j);
+    }
     if (k >= 1) {
       S.p = S.rhs_x;
       S.p.noalias() += st.A.transpose().lazyProduct(vbar);
       if (eq) S.p.noalias() += S.St.transpose().lazyProduct(S.du_p);
-      S.p.noalias() -= S.Lm.bottomLeftCorner<kStates, kInputs>().lazyProduct(S.lw);
+      S.p.noalias() -= S.Lxv.lazyProduct(S.lw);
     }
   }
   // Forward pass: dx_0 = 0 (x_0 = x0 always holds); pi_k = P_{k+1} dx_{k+1} + p_{k+1}.
@@ -700,14 +705,18 @@ void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp, bool with_nu) {
     StageWork& Sn = stages_[k + 1];
     const bool eq = S.nz < kInputs;
     InputVector rw = S.lw;
-    if (k >= 1) rw.noalias() += S.Lm.bottomLeftCorner<kStates, kInputs>().transpose().lazyProduct(S.dx);
-    const InputVector dw = -(S.Lm.topLeftCorner<kInputs, kInputs>()
-                                 .triangularView<Eigen::Lower>()
-                                 .transpose()
-                                 .solve(rw));
+    if (k >= 1) rw.noalias() += S.Lxv.transpose().lazyProduct(S.dx);
+    // dw = -Lv^-T rw (back substitution; the fixed inputs' entries come out 0).
+    InputVector dw;
+    for (int j = kInputs - 1; j >= 0; --j) {
+      double v = rw(j);
+      for (int l = j + 1; l < kInputs; ++l) v -= S.Lv(l, j) * dw(l);
+      dw(j) = v / S.Lv(j, j);
+    }
+    dw = -dw;
     if (eq) {
       S.du = S.du_p;
-      S.du.noalias() += S.T.leftCols(S.nz).lazyProduct(dw.head(S.nz));
+      S.du.noalias() += S.T.lazyProduct(dw);
     } else {
       S.du = dw;
     }

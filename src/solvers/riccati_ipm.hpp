@@ -19,7 +19,6 @@ namespace quadmpc::solvers::QUADMPC_RICCATI_NS {
 
 using InputSquare = Eigen::Matrix<double, kInputs, kInputs>;
 using CrossMatrix = Eigen::Matrix<double, kInputs, kStates>;  ///< u-x blocks
-using StageKkt = Eigen::Matrix<double, kInputs + kStates, kInputs + kStates>;  ///< (w, x) x (w, x)
 using EqInputMatrix =
     Eigen::Matrix<double, Eigen::Dynamic, kInputs, 0, ocp::kMaxEquality, kInputs>;  ///< ne x nu
 using InputEqMatrix =
@@ -60,9 +59,10 @@ struct StageWork {
   // Newton system (condensed barrier terms and Riccati factors).
   ocp::GeneralVector d_eff, beta_eff, beta_g, beta_s, corr, corr_s;
   ocp::GeneralVector dt, dlam, ds, dlam_s;
-  // Square-root Riccati factors: Lm = chol of the stage Hessian over (w, x), w = T' u, with
-  // Lv = Lm(0:4, 0:4), Lxv = Lm(4:14, 0:4); L = chol(P_k) (for k = N: of the terminal Hessian).
-  StageKkt Lm;
+  // Square-root Riccati factors of the stage Hessian over (w, x), w = T' u: its Cholesky factor
+  // is [Lv 0; Lxv L] with L = chol(P_k) (for k = N: of the terminal Hessian).
+  InputSquare Lv;
+  Eigen::Matrix<double, kStates, kInputs> Lxv;
   StateMatrix L;
   StateVector p;                   // linear term of the cost-to-go
   InputSquare Ht;                  // R~: R + input barriers + D' d D
