@@ -5,6 +5,7 @@
 #   scripts/setup.sh test    # install, build, run every test (ctest)
 #   scripts/setup.sh build   # install and build only
 #   scripts/setup.sh sanitize  # install, build with ASan + UBSan into build-asan/, run every test
+#   scripts/setup.sh fuzz [SECONDS]  # install (with clang), then scripts/fuzz.sh SECONDS
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -16,13 +17,16 @@ PACKAGES=(
   parallel
 )
 
+# The fuzzer's extra packages (libFuzzer ships with clang's runtime).
+FUZZ_PACKAGES=(clang libclang-rt-14-dev)
+
 install_missing() {
   local missing=()
-  for p in "${PACKAGES[@]}"; do
+  for p in "${PACKAGES[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if [ ${#missing[@]} -eq 0 ]; then
-    echo "setup: all ${#PACKAGES[@]} packages present"
+    echo "setup: all $((${#PACKAGES[@]} + $#)) packages present"
     return
   fi
   echo "setup: installing ${missing[*]}"
@@ -70,8 +74,13 @@ case "$mode" in
     install_missing
     sanitize
     ;;
+  fuzz)
+    install_missing "${FUZZ_PACKAGES[@]}"
+    shift
+    exec bash scripts/fuzz.sh "$@"
+    ;;
   *)
-    echo "usage: scripts/setup.sh [run|test|build|sanitize]" >&2
+    echo "usage: scripts/setup.sh [run|test|build|sanitize|fuzz [SECONDS]]" >&2
     exit 2
     ;;
 esac
