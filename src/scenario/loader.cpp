@@ -286,49 +286,35 @@ std::size_t parse_index(const std::string& segment, std::size_t size, const std:
   return index;
 }
 
-/// A fixed-length list of numbers bound to separate doubles (a Vector3, a centre (cx, cy)).
-class NumberListSlot : public Slot {
+/// A fixed-length list bound to separate variables, each decoded by ElementSlot (DoubleSlot:
+/// a Vector3, a centre (cx, cy); IntSlot: forest.count [min, max]). `noun` names the elements
+/// in messages ("numbers", "integers").
+template <typename T, typename ElementSlot, const char* noun>
+class FixedListSlot : public Slot {
  public:
-  explicit NumberListSlot(std::vector<double*> values) : values_(std::move(values)) {}
+  explicit FixedListSlot(std::vector<T*> values) : values_(std::move(values)) {}
   void decode(const Node& node, const std::string& path, Decoder& d) const override {
-    const std::string expected = "a list of " + std::to_string(values_.size()) + " numbers";
+    const std::string expected = "a list of " + std::to_string(values_.size()) + " " + noun;
     if (node.kind != Node::Kind::kSequence)
       d.fail(node, path, "wrong type (expected " + expected + ", got " + describe(node) + ")");
     if (node.items.size() != values_.size())
       d.fail(node, path, "wrong length (expected " + expected + ", got " + describe(node) + ")");
     d.record(path, node, true);
     for (std::size_t i = 0; i < values_.size(); ++i)
-      DoubleSlot(*values_[i]).decode(node.items[i], join(path, std::to_string(i)), d);
+      ElementSlot(*values_[i]).decode(node.items[i], join(path, std::to_string(i)), d);
   }
   SlotPtr child(const std::string& segment, const std::string& path, const Location& where) const override {
-    return std::make_unique<DoubleSlot>(*values_[parse_index(segment, values_.size(), path, where)]);
+    return std::make_unique<ElementSlot>(*values_[parse_index(segment, values_.size(), path, where)]);
   }
 
  private:
-  std::vector<double*> values_;
+  std::vector<T*> values_;
 };
 
-/// A fixed-length list of integers bound to separate ints (forest.count: [min, max]).
-class IntListSlot : public Slot {
- public:
-  explicit IntListSlot(std::vector<int*> values) : values_(std::move(values)) {}
-  void decode(const Node& node, const std::string& path, Decoder& d) const override {
-    const std::string expected = "a list of " + std::to_string(values_.size()) + " integers";
-    if (node.kind != Node::Kind::kSequence)
-      d.fail(node, path, "wrong type (expected " + expected + ", got " + describe(node) + ")");
-    if (node.items.size() != values_.size())
-      d.fail(node, path, "wrong length (expected " + expected + ", got " + describe(node) + ")");
-    d.record(path, node, true);
-    for (std::size_t i = 0; i < values_.size(); ++i)
-      IntSlot(*values_[i]).decode(node.items[i], join(path, std::to_string(i)), d);
-  }
-  SlotPtr child(const std::string& segment, const std::string& path, const Location& where) const override {
-    return std::make_unique<IntSlot>(*values_[parse_index(segment, values_.size(), path, where)]);
-  }
-
- private:
-  std::vector<int*> values_;
-};
+inline constexpr char kNumbers[] = "numbers";
+inline constexpr char kIntegers[] = "integers";
+using NumberListSlot = FixedListSlot<double, DoubleSlot, kNumbers>;
+using IntListSlot = FixedListSlot<int, IntSlot, kIntegers>;
 
 struct Field {
   std::string name;

@@ -114,21 +114,7 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
   const int steps = static_cast<int>(std::floor(s.duration / dt + 1e-9));
 
   // Controller pieces.
-  mpc::MpcModel mm;
-  mm.A = design.discrete.A;
-  mm.B = design.discrete.B;
-  mm.Bd = design.discrete.Bd;
-  mm.Q = design.Q;
-  mm.R = design.R;
-  mm.P = design.dare.P;
-  mm.K = design.dare.K;
-  mm.x_lb = design.x_lb;
-  mm.x_ub = design.x_ub;
-  mm.u_lb = design.u_lb;
-  mm.u_ub = design.u_ub;
-  mm.soft_penalty = cfg.soft_penalty;
-  mm.stage1_horizon = cfg.stage1_horizon;
-  mm.stage2_horizon = cfg.stage2_horizon;
+  const mpc::MpcModel mm = mpc_model(design, cfg);
   solvers::SolverSettings settings;
   settings.max_iterations = cfg.max_iterations;
   mpc::MpcController controller(mm, cfg.solver, settings);

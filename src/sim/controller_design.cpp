@@ -75,4 +75,23 @@ ControllerDesign design_controller(const Scenario& s, const KeyLocations& where)
   return d;
 }
 
+mpc::MpcModel mpc_model(const ControllerDesign& d, const ControllerConfig& cfg) {
+  mpc::MpcModel mm;
+  mm.A = d.discrete.A;
+  mm.B = d.discrete.B;
+  mm.Bd = d.discrete.Bd;
+  mm.Q = d.Q;
+  mm.R = d.R;
+  mm.P = d.dare.P;
+  mm.K = d.dare.K;
+  mm.x_lb = d.x_lb;
+  mm.x_ub = d.x_ub;
+  mm.u_lb = d.u_lb;
+  mm.u_ub = d.u_ub;
+  mm.soft_penalty = cfg.soft_penalty;
+  mm.stage1_horizon = cfg.stage1_horizon;
+  mm.stage2_horizon = cfg.stage2_horizon;
+  return mm;
+}
+
 }  // namespace quadmpc::sim

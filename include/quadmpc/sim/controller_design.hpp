@@ -8,6 +8,7 @@
 #include "quadmpc/design/riccati.hpp"
 #include "quadmpc/design/terminal_set.hpp"
 #include "quadmpc/model/linear_model.hpp"
+#include "quadmpc/mpc/mpc_controller.hpp"
 #include "quadmpc/observer/luenberger.hpp"
 #include "quadmpc/plant/quadrotor.hpp"
 #include "quadmpc/scenario/loader.hpp"
@@ -46,5 +47,9 @@ std::vector<design::PositionHalfplane> halfplanes_facing(const Scenario& s, doub
 /// Computes the design. A design that cannot work with this scenario (DARE or placement failure,
 /// configured c above c_max) throws InputError at the position of the key responsible.
 ControllerDesign design_controller(const Scenario& s, const KeyLocations& where = {});
+
+/// The MPC's data from a design and the scenario's controller settings (weights, bounds,
+/// horizons, soft penalty): what MpcController is built from.
+mpc::MpcModel mpc_model(const ControllerDesign& d, const ControllerConfig& cfg);
 
 }  // namespace quadmpc::sim
