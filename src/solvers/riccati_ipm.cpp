@@ -9,8 +9,9 @@
 // stationarity w - lam - lam_s = 0; s is eliminated per row, giving the effective weight
 // 1 / (t / lam + s / lam_s). The terminal ellipsoid adds 2 lam_T P (Hessian of the Lagrangian)
 // plus (lam_T / t_T) grad grad'. What is left is an equality-constrained LQ problem in
-// (dx, du), solved by one Riccati recursion whose dynamics multipliers are the new pi and
-// whose per-stage input equalities are eliminated exactly in the stage's 4 x 4 KKT system.
+// (dx, du), solved by one square-root Riccati recursion (see factorize) whose dynamics
+// multipliers are the new pi and whose per-stage input equalities are eliminated exactly (the
+// inputs in the basis [null(E) range(E')], the range part fixed by the equality).
 #include "riccati_ipm.hpp"
 
 #include <algorithm>

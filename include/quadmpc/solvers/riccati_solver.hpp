@@ -5,16 +5,17 @@
 // programming framework for model predictive control", IFAC 2020).
 //
 // Handles every part of ocp::OcpQp: state and input bounds, hard and soft (exact L1) general
-// rows, per-stage input equalities (eliminated exactly inside the stage's Riccati step) and
+// rows, per-stage input equalities (eliminated exactly: the inputs are written in a basis of
+// null(E) and range(E'), and the range part is fixed by E u = e) and
 // the quadratic terminal constraint (one scalar inequality of the same IPM). The workspace is
 // sized to the largest horizon seen; solve() does not allocate after the first call at a size.
 //
 // Termination (settings.tolerance = tol): stationarity <= tol * max(1, |q|, |r|, largest
 // multiplier); primal residuals <= tol * max(1, |x0|, |b|, |g|, |e|, finite bounds, level);
 // largest lam * slack <= tol * max(1, |q|, |r|, mean inequality multiplier). Multipliers beyond
-// divergence_threshold, a blocked step or a row violated by x0 give kInfeasible. Known limit:
-// the condensed (not square-root) Riccati factorisation loses accuracy once lam / slack passes
-// ~1e12; tolerances below ~1e-8 can then end in kIterationLimit with the best iterate.
+// divergence_threshold, a blocked step or a row violated by x0 give kInfeasible. The Newton
+// step's Riccati recursion is the square-root form (Cholesky factors of each stage's Hessian,
+// so every cost-to-go is PSD by construction even when lam / slack reaches 1e16).
 #include <memory>
 
 #include "quadmpc/solvers/qp_solver.hpp"
@@ -32,12 +33,15 @@ struct RiccatiOptions {
   bool cold_start_lqr = true;
   double fraction_to_boundary = 0.995;  ///< step = min(1, tau * max step to the boundary)
   double initial_slack = 1.0;           ///< cold start: constraint slacks floored at this
-  /// Warm start: slacks floored at warm_slack, multipliers warm_mu / slack. Measured on 100 QPs
-  /// recorded from the paper forest at N = 30 (warm start = the loop's shifted plan): mean
-  /// iterations 3.15 with (1e-2, 1e-2), 2.43 with (1e-4, 1e-3); see `quadmpc bench`.
-  double warm_slack = 1e-4;
   double initial_mu = 1.0;              ///< cold start: multipliers = initial_mu / slack
-  double warm_mu = 1e-3;
+  /// Warm start: slacks floored at warm_slack, multipliers warm_mu / slack (so a constraint the
+  /// warm start holds active starts with multiplier warm_mu / warm_slack = 1e3, one the warm
+  /// start leaves slack near zero). Measured on the 100 QPs `quadmpc bench` records from the
+  /// paper forest (warm start = the loop's shifted plan), mean iterations at N = 30 / N = 10:
+  /// 3.15 / 3.20 with (1e-2, 1e-2), 2.43 / 2.89 with (1e-4, 1e-3), 1.38 / 1.54 with
+  /// (1e-8, 1e-5); (1e-12, 1e-5) left 2 and 4 of them unsolved.
+  double warm_slack = 1e-8;
+  double warm_mu = 1e-5;
   /// Multipliers beyond divergence_threshold * (1 + gradient scale) with the primal residual
   /// still unconverged are read as infeasibility (diverging dual = Farkas certificate).
   double divergence_threshold = 1e8;
