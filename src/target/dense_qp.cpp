@@ -93,9 +93,48 @@ const DenseQpResult& DenseQpSolver::solve(const Eigen::Ref<const Eigen::MatrixXd
     num_bounds_ += static_cast<int>(has_lb_(i)) + static_cast<int>(has_ub_(i));
   }
 
-  run_interior_point();
-  if (result_.status == QpStatus::kSolved && settings_.polish) polish();
+  result_.from_active_set = false;
+  bool done = false;
+  if (settings_.warm_active_set && prev_n_ == n_ && prev_m_ == m_) {
+    Flags pinned = fixed_, at_upper = Flags::Constant(n_, false);
+    bool usable = true;
+    for (int i = 0; i < n_; ++i) {
+      if (fixed_(i)) continue;
+      if (prev_lower_(i) && has_lb_(i)) {
+        pinned(i) = true;
+      } else if (prev_upper_(i) && has_ub_(i)) {
+        pinned(i) = true;
+        at_upper(i) = true;
+      } else if (prev_lower_(i) || prev_upper_(i)) {
+        usable = false;  // that bound is gone
+      }
+    }
+    if (usable && solve_active_set(pinned, at_upper)) {
+      result_.status = QpStatus::kSolved;
+      result_.from_active_set = true;
+      done = true;
+    }
+  }
+  if (!done) {
+    run_interior_point();
+    if (result_.status == QpStatus::kSolved && settings_.polish) polish();
+  }
   compute_final_residuals();
+  if (result_.status == QpStatus::kSolved) {
+    // Remember the active set: variables at a bound with a multiplier of the right sign.
+    prev_n_ = n_;
+    prev_m_ = m_;
+    prev_lower_ = Flags::Constant(n_, false);
+    prev_upper_ = Flags::Constant(n_, false);
+    for (int i = 0; i < n_; ++i) {
+      if (fixed_(i)) continue;
+      const double w = result_.bound_multipliers(i);
+      prev_lower_(i) = has_lb_(i) && w > 0.0 && result_.z(i) == lb_(i);
+      prev_upper_(i) = has_ub_(i) && w < 0.0 && result_.z(i) == ub_(i);
+    }
+  } else {
+    prev_n_ = -1;
+  }
   return result_;
 }
 
@@ -332,21 +371,26 @@ void DenseQpSolver::polish() {
   // KKT system of the rest exactly.
   Flags pinned = fixed_;
   Flags at_upper = Flags::Constant(n_, false);
-  QpVector z = result_.z;
   for (int i = 0; i < n_; ++i) {
-    if (fixed_(i)) {
-      z(i) = 0.5 * (lb_(i) + ub_(i));
-    } else if (has_lb_(i) && wl_(i) > z_(i) - lb_(i)) {
+    if (fixed_(i)) continue;
+    if (has_lb_(i) && wl_(i) > z_(i) - lb_(i)) {
       pinned(i) = true;
-      z(i) = lb_(i);
     } else if (has_ub_(i) && wu_(i) > ub_(i) - z_(i)) {
       pinned(i) = true;
       at_upper(i) = true;
-      z(i) = ub_(i);
     }
   }
+  if (solve_active_set(pinned, at_upper)) result_.polished = true;
+}
+
+bool DenseQpSolver::solve_active_set(const Flags& pinned, const Flags& at_upper) {
+  QpVector z = QpVector::Zero(n_);
+  for (int i = 0; i < n_; ++i) {
+    if (fixed_(i)) z(i) = 0.5 * (lb_(i) + ub_(i));
+    else if (pinned(i)) z(i) = at_upper(i) ? ub_(i) : lb_(i);
+  }
   QpVector zero_sigma = QpVector::Zero(n_);
-  if (!factorize(zero_sigma, pinned, settings_.regularization)) return;
+  if (!factorize(zero_sigma, pinned, settings_.regularization)) return false;
   // Right-hand side with the pinned columns moved over.
   tmp_.setZero(n_);
   for (int i = 0; i < n_; ++i) {
@@ -364,7 +408,7 @@ void DenseQpSolver::polish() {
     rhs_.tail(m_).noalias() -= A_ * tmp_;
   }
   solve_kkt(rhs_, sol_);
-  if (!sol_.allFinite()) return;
+  if (!sol_.allFinite()) return false;
   QpVector zp = sol_.head(n_);
   for (int i = 0; i < n_; ++i) {
     if (pinned(i)) zp(i) = z(i);  // exactly at the bound
@@ -374,7 +418,8 @@ void DenseQpSolver::polish() {
   zeta += f_;
   if (m_ > 0) zeta.noalias() -= A_.transpose() * yp;
 
-  // Accept only a KKT point at least as good as the interior-point one.
+  // Accept only a KKT point within the tolerance: primal feasible, stationary off the pinned
+  // variables, multipliers of the right sign on them (then it is an optimum of the convex QP).
   const double tol = settings_.tolerance;
   const double scale = 1.0 + std::max({inf_norm(f_), inf_norm(b_), inf_norm(zeta), inf_norm(yp)});
   double worst = 0.0;
@@ -387,14 +432,14 @@ void DenseQpSolver::polish() {
     else worst = std::max(worst, -zeta(i));
   }
   if (m_ > 0) worst = std::max(worst, inf_norm(A_ * zp - b_));
-  if (!(worst <= tol * scale)) return;
+  if (!(worst <= tol * scale)) return false;
   for (int i = 0; i < n_; ++i) {
     if (!pinned(i)) zeta(i) = 0.0;  // stationarity holds there to rounding
   }
   result_.z = zp;
   result_.y = yp;
   result_.bound_multipliers = zeta;
-  result_.polished = true;
+  return true;
 }
 
 void DenseQpSolver::compute_final_residuals() {

@@ -141,8 +141,11 @@ TEST(Sweep, SameTableInTheSameOrderAtOneAndTwoJobs) {
 }
 
 TEST(Sweep, KilledAtARandomMomentAndResumedGivesTheSameTable) {
-  // 3 x 2 = 6 runs at one job: about 2 s, killed after the first one or two finished.
-  const std::string args = "sweep --set duration=1 --set controller.stage1.horizon=5,10,15 --seeds 1..2 --jobs 1 --out ";
+  // 3 x 2 = 6 runs at one job, killed after the first one or two finished. Ipopt keeps each run
+  // long enough (about 0.3 s for 3 s of flight) to be caught in the middle of the next one; with
+  // the default riccati backend the whole sweep can end within the random delay.
+  const std::string args = "sweep --set duration=3 --set controller.solver=ipopt "
+                           "--set controller.stage1.horizon=5,10,15 --seeds 1..2 --jobs 1 --out ";
   const fs::path whole = fresh_dir("uninterrupted"), cut = fresh_dir("killed");
   ASSERT_EQ(cli(args + whole.string()).status, 0);
 

@@ -35,6 +35,10 @@ struct DenseQpSettings {
   double regularization = 1e-10;    ///< primal (+) and dual (-) diagonal on the KKT matrix
   int refinement_steps = 3;         ///< iterative refinement against the unregularised system
   bool polish = true;               ///< re-solve the KKT equations of the final active set
+  /// Before the interior point method, solve the KKT equations of the previous solve's active
+  /// set (same n): accepted only when that point passes the polish's KKT check (then it is the
+  /// optimum; iterations = 0), else the interior point method runs as usual.
+  bool warm_active_set = true;
   double infeasibility_tolerance = 1e-8;  ///< for the normalised Farkas certificate
 };
 
@@ -52,6 +56,7 @@ struct DenseQpResult {
   double dual_residual = 0.0;      ///< |H z + f - Aeq' y - bound_multipliers|_inf
   double complementarity = 0.0;    ///< max_i |bound_multipliers_i| * distance to that bound
   bool polished = false;           ///< the polish step was accepted
+  bool from_active_set = false;    ///< solved by the previous active set (no IPM iteration)
   bool ok() const { return status == QpStatus::kSolved; }
 };
 
@@ -87,6 +92,9 @@ class DenseQpSolver {
 
   void run_interior_point();
   void polish();
+  /// Solves the KKT equations with the `pinned` variables at their bounds (upper where
+  /// at_upper) and accepts the point when it passes the KKT check; true when accepted.
+  bool solve_active_set(const Flags& pinned, const Flags& at_upper);
   // Assembles K = [H + diag(sigma) + delta I, A'; A, -delta I] with the pinned variables' rows
   // and columns replaced by identity, and factorises it. False on a non-finite matrix.
   bool factorize(const QpVector& sigma, const Flags& pinned, double delta);
@@ -113,6 +121,9 @@ class DenseQpSolver {
   Flags pinned_;
   Eigen::PartialPivLU<KktMatrix> lu_;
   KktVector rhs_, sol_, res_, corr_;
+  // The last accepted active set (for warm_active_set); prev_n_ = -1: none yet.
+  int prev_n_ = -1, prev_m_ = -1;
+  Flags prev_lower_, prev_upper_;
 };
 
 }  // namespace quadmpc::target
