@@ -1,6 +1,7 @@
 // Dense QP solver: closed-form cases (unconstrained, equality-only via the KKT system, box
 // projection), random feasible QPs checked by their KKT conditions, infeasibility, edge cases.
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <Eigen/Dense>
@@ -166,6 +167,49 @@ TEST(DenseQp, RandomFeasibleQpsSatisfyKkt) {
     polished += res.polished ? 1 : 0;
   }
   EXPECT_GT(polished, 250);
+}
+
+TEST(DenseQp, WarmActiveSetGivesTheSameAnswersAsTheInteriorPointMethod) {
+  // A slowly drifting sequence of QPs (the target selector's use: the same matrices, the
+  // linear term moving a little each step), solved by one object with warm_active_set (which
+  // reuses the last active set when its KKT point checks) and by one without. Same answers;
+  // most solves take the shortcut; when the active set changes the IPM takes over.
+  Random rng(11);
+  const int n = 12, m = 4;
+  const Eigen::MatrixXd G = random_matrix(rng, n, n);
+  const Eigen::MatrixXd H = G * G.transpose() + 1e-2 * Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd A = random_matrix(rng, m, n);
+  const Eigen::VectorXd b = A * Eigen::VectorXd::Constant(n, 0.1);
+  const Eigen::VectorXd lb = Eigen::VectorXd::Constant(n, -1.0), ub = Eigen::VectorXd::Constant(n, 1.0);
+  Eigen::VectorXd f = 3.0 * random_vector(rng, n);
+  const Eigen::VectorXd drift = random_vector(rng, n);
+  DenseQpSettings cold_settings;
+  cold_settings.warm_active_set = false;
+  DenseQpSolver warm, cold(cold_settings);
+  int shortcut = 0, active_changes = 0, active_steps = 0;
+  for (int step = 0; step < 200; ++step) {
+    f += 0.2 * drift;
+    const DenseQpResult& rw = warm.solve(H, f, A, b, lb, ub);
+    SCOPED_TRACE("step " + std::to_string(step));
+    expect_kkt(H, f, A, b, lb, ub, rw, 1e-8);
+    const DenseQpResult& rc = cold.solve(H, f, A, b, lb, ub);
+    ASSERT_EQ(rc.status, QpStatus::kSolved);
+    EXPECT_FALSE(rc.from_active_set);
+    EXPECT_LE((rw.z - rc.z).cwiseAbs().maxCoeff(), 1e-8);
+    if (rw.from_active_set) {
+      ++shortcut;
+      EXPECT_EQ(rw.iterations, 0);
+    }
+    int active = 0;
+    for (int i = 0; i < n; ++i) active += rw.bound_multipliers(i) != 0.0;
+    active_steps += active > 0;
+    active_changes += !rw.from_active_set && step > 0;
+  }
+  std::printf("  200 drifting QPs: %d with an active bound, %d by the previous active set, %d by the IPM\n",
+              active_steps, shortcut, 200 - shortcut);
+  EXPECT_GT(active_steps, 50);     // bounds do bind along the way
+  EXPECT_GT(shortcut, 100);        // most steps keep the previous active set
+  EXPECT_GT(active_changes, 2);    // and the active set does change
 }
 
 TEST(DenseQp, LinearProgramAtVertex) {
