@@ -147,3 +147,44 @@ TEST(Cli, RunWritesTheThreeFilesAndTheResolvedScenarioReproducesIt) {
   ASSERT_EQ(run("run " + (out / "scenario.resolved.yaml").string() + " --quiet --out " + again.string()).status, 0);
   EXPECT_EQ(without_wall_clock(out / "log.csv"), without_wall_clock(again / "log.csv"));
 }
+
+TEST(Cli, BenchPrintsFiguresForEveryBackendAndRejectsBadInput) {
+  // A small bench (5 QPs at N = 5, one repeat, a 3 s flight): the figures are there and sane;
+  // whether one backend is faster is not a pass/fail question.
+  const Result r = run("bench --set duration=3 --horizons 5 --qps 5 --repeats 1 --ipopt-repeats 1 --runs 1 "
+                       "--json --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["horizons"].size(), 1u);
+  const auto& h = j["horizons"][0];
+  EXPECT_EQ(h["horizon"], 5);
+  EXPECT_EQ(h["qps"], 5);
+  EXPECT_EQ(h["solved_ipopt"], 5);
+  EXPECT_EQ(h["solved_riccati"], 5);
+  EXPECT_EQ(h["u0_agree"], 5);
+  EXPECT_LE(h["max_u0_difference"].get<double>(), 1e-5);
+  for (const char* backend : {"ipopt", "riccati", "floor"}) {
+    EXPECT_GT(h[backend]["median_us"].get<double>(), 0.0) << backend;
+    EXPECT_GE(h[backend]["p95_us"].get<double>(), h[backend]["median_us"].get<double>()) << backend;
+  }
+  ASSERT_EQ(j["end_to_end"].size(), 2u);
+  EXPECT_EQ(j["end_to_end"][0]["backend"], "ipopt");
+  EXPECT_EQ(j["end_to_end"][1]["backend"], "riccati");
+  EXPECT_EQ(j["end_to_end"][1]["steps"], 30);
+  // The text form names every figure the issue asks for.
+  const Result t = run("bench --set duration=2 --horizons 5 --qps 2 --repeats 1 --ipopt-repeats 1 --runs 1");
+  ASSERT_EQ(t.status, 0) << t.err;
+  for (const char* s : {"median", "p95", "ipopt", "riccati", "floor", "ratio ipopt/riccati", "riccati/floor",
+                        "whole scenario"})
+    EXPECT_NE(t.out.find(s), std::string::npos) << s;
+  EXPECT_NE(t.err.find("bench: recording"), std::string::npos);  // progress on stderr
+  // Bad input: one line, exit 2, before anything is timed.
+  for (const std::string bad : {"bench --horizons 0", "bench --qps -1", "bench --horizons 100000",
+                                "bench --set controller.solver=fast"}) {
+    const Result b = run(bad);
+    EXPECT_EQ(b.status, 2) << bad;
+    EXPECT_EQ(lines(b.err), 1) << bad << ": " << b.err;
+    EXPECT_EQ(b.out, "") << bad;
+  }
+}
