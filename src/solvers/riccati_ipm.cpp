@@ -377,6 +377,22 @@ double RiccatiIpm::hard_violation(const ocp::OcpQp& qp) const {
   return v;
 }
 
+template <int n>
+void RiccatiIpm::bound_pair_residuals(BoundBlock<n>& lo, BoundBlock<n>& hi,
+                                      const Eigen::Matrix<double, n, 1>& z,
+                                      Eigen::Matrix<double, n, 1>& grad, Norms& norms,
+                                      double& comp_sum, double& lam_sum) {
+  bound_residual(lo, z, -1.0);
+  bound_residual(hi, z, 1.0);
+  grad += hi.lam - lo.lam;
+  norms.primal = std::max({norms.primal, inf_norm(lo.r), inf_norm(hi.r)});
+  comp_sum += bound_complementarity_sum(lo) + bound_complementarity_sum(hi);
+  lam_sum += lo.lam.sum() + hi.lam.sum();
+  norms.complementarity = std::max(
+      {norms.complementarity, bound_complementarity_max(lo), bound_complementarity_max(hi)});
+  norms.lam_max = std::max({norms.lam_max, lo.lam.maxCoeff(), hi.lam.maxCoeff()});
+}
+
 RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
   Norms n;
   double comp_sum = 0.0, lam_sum = 0.0;
@@ -386,29 +402,11 @@ RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
     const bool has_input = k < N_;
     S.grad_x.noalias() = st.Q.lazyProduct(S.x);
     S.grad_x += st.q;
-    if (k >= 1) {
-      bound_residual(S.xl, S.x, -1.0);
-      bound_residual(S.xu, S.x, 1.0);
-      S.grad_x += S.xu.lam - S.xl.lam;
-      n.primal = std::max({n.primal, inf_norm(S.xl.r), inf_norm(S.xu.r)});
-      comp_sum += bound_complementarity_sum(S.xl) + bound_complementarity_sum(S.xu);
-      lam_sum += S.xl.lam.sum() + S.xu.lam.sum();
-      n.complementarity = std::max({n.complementarity, bound_complementarity_max(S.xl),
-                                    bound_complementarity_max(S.xu)});
-      n.lam_max = std::max({n.lam_max, S.xl.lam.maxCoeff(), S.xu.lam.maxCoeff()});
-    }
+    if (k >= 1) bound_pair_residuals(S.xl, S.xu, S.x, S.grad_x, n, comp_sum, lam_sum);
     if (has_input) {
       S.grad_u.noalias() = st.R.lazyProduct(S.u);
       S.grad_u += st.r;
-      bound_residual(S.ul, S.u, -1.0);
-      bound_residual(S.uu, S.u, 1.0);
-      S.grad_u += S.uu.lam - S.ul.lam;
-      n.primal = std::max({n.primal, inf_norm(S.ul.r), inf_norm(S.uu.r)});
-      comp_sum += bound_complementarity_sum(S.ul) + bound_complementarity_sum(S.uu);
-      lam_sum += S.ul.lam.sum() + S.uu.lam.sum();
-      n.complementarity = std::max({n.complementarity, bound_complementarity_max(S.ul),
-                                    bound_complementarity_max(S.uu)});
-      n.lam_max = std::max({n.lam_max, S.ul.lam.maxCoeff(), S.uu.lam.maxCoeff()});
+      bound_pair_residuals(S.ul, S.uu, S.u, S.grad_u, n, comp_sum, lam_sum);
     }
     const int ng = st.num_general();
     if (ng > 0) {

@@ -19,13 +19,10 @@ namespace quadmpc::solvers::QUADMPC_RICCATI_NS {
 
 using InputSquare = Eigen::Matrix<double, kInputs, kInputs>;
 using CrossMatrix = Eigen::Matrix<double, kInputs, kStates>;  ///< u-x blocks
-using EqInputMatrix =
-    Eigen::Matrix<double, Eigen::Dynamic, kInputs, 0, ocp::kMaxEquality, kInputs>;  ///< ne x nu
 using InputEqMatrix =
     Eigen::Matrix<double, kInputs, Eigen::Dynamic, 0, kInputs, ocp::kMaxEquality>;  ///< nu x ne
 using NullMatrix =
     Eigen::Matrix<double, kInputs, Eigen::Dynamic, 0, kInputs, kInputs>;  ///< nu x (nu - ne)
-using ReducedSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kInputs, kInputs>;
 using EqSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, ocp::kMaxEquality,
                                ocp::kMaxEquality>;  ///< ne x ne
 
@@ -80,7 +77,6 @@ struct StageWork {
   StateVector acc_dx, acc_pi;
   InputVector acc_du;
   ocp::EqualityVector acc_nu;
-  InputEqMatrix Z;
   InputEqMatrix Yb;    // orthonormal basis of range(E'), E' = Yb R
   NullMatrix Zb;       // orthonormal basis of null(E)
   EqSquare Rinv, RinvT;
@@ -112,6 +108,13 @@ class RiccatiIpm {
     double multiplier_max = 0.0;  // over every multiplier, pi and nu included
     double lam_mean = 0.0;        // mean inequality multiplier
   };
+  /// Residuals of a lower/upper bound pair on z: r of each, their multipliers added to grad,
+  /// and their share of the norms and of the complementarity and multiplier sums.
+  template <int n>
+  static void bound_pair_residuals(BoundBlock<n>& lo, BoundBlock<n>& hi,
+                                   const Eigen::Matrix<double, n, 1>& z,
+                                   Eigen::Matrix<double, n, 1>& grad, Norms& norms,
+                                   double& comp_sum, double& lam_sum);
 
   bool warm_start_matches(const ocp::OcpQp& qp, const ocp::OcpSolution& ws) const;
   void load_data(const ocp::OcpQp& qp);
