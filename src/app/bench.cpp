@@ -57,6 +57,18 @@ Scenario with_horizon(Scenario s, int N) {
   return s;
 }
 
+/// Median wall time of `repeats` calls of f [us].
+template <typename F>
+double median_us(int repeats, F&& f) {
+  std::vector<double> t(static_cast<std::size_t>(repeats));
+  for (auto& ti : t) {
+    const auto a = Clock::now();
+    f();
+    ti = elapsed_us(a);
+  }
+  return median(t);
+}
+
 struct Timed {
   double us = 0.0;  ///< median over the repeats
   solvers::SolveResult result;
@@ -64,15 +76,9 @@ struct Timed {
 
 Timed time_solve(solvers::QpSolver& solver, const sim::RecordedQp& rec, ocp::OcpSolution& sol,
                  int repeats) {
-  std::vector<double> t(static_cast<std::size_t>(repeats));
   Timed out;
   const ocp::OcpSolution* ws = rec.warm_start ? &*rec.warm_start : nullptr;
-  for (auto& ti : t) {
-    const auto a = Clock::now();
-    out.result = solver.solve(rec.qp, ws, sol);
-    ti = elapsed_us(a);
-  }
-  out.us = median(t);
+  out.us = median_us(repeats, [&] { out.result = solver.solve(rec.qp, ws, sol); });
   return out;
 }
 
@@ -190,16 +196,11 @@ BenchReport run_bench(const Scenario& s, const BenchOptions& o,
     for (const auto& rec : qps) {
       const Timed ti = time_solve(*ipopt, rec, sol_i, o.ipopt_repeats);
       const Timed tr = time_solve(*riccati, rec, sol_r, o.repeats);
-      std::vector<double> tf(static_cast<std::size_t>(o.repeats));
-      volatile double sink = 0.0;
-      for (auto& t : tf) {
-        const auto a = Clock::now();
-        sink = sink + floor.solve(rec.qp)(0);
-        t = elapsed_us(a);
-      }
+      volatile double sink = 0.0;  // keeps the floor's result alive
+      const double tf = median_us(o.repeats, [&] { sink = sink + floor.solve(rec.qp)(0); });
       t_ipopt.push_back(ti.us);
       t_riccati.push_back(tr.us);
-      t_floor.push_back(median(tf));
+      t_floor.push_back(tf);
       it_i += ti.result.iterations;
       it_r += tr.result.iterations;
       h.solved_ipopt += ti.result.ok();
