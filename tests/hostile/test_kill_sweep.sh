@@ -8,6 +8,8 @@
 # Even kills hit the sweep process alone (its children die with it, PR_SET_PDEATHSIG); odd kills
 # hit the whole process group at once (parent and children), like a crashed machine.
 set -euo pipefail
+# Any command that fails outside an explicit check says where, instead of ending the test silently.
+trap 'echo "FAIL: line $LINENO: \"$BASH_COMMAND\" exited with $?" >&2' ERR
 bin=$(realpath "$1")
 kills=${2:-20}
 src=$(cd "$(dirname "$0")/../.." && pwd)
@@ -88,7 +90,9 @@ while [ "$done_kills" -lt "$kills" ]; do
     for _ in $(seq 1 500); do kill -0 -- "-$pid" 2>/dev/null || break; sleep 0.01; done
     if kill -0 -- "-$pid" 2>/dev/null; then echo "FAIL: children of the killed sweep $pid still run" >&2; exit 1; fi
     check_run_folders "$dir"
-    finished=$(find "$dir/runs" -mindepth 1 -maxdepth 1 -type d ! -name '.tmp-*' 2>/dev/null | wc -l)
+    # (a kill before the sweep made its runs/ folder leaves none: 0 finished, not an error)
+    finished=0
+    [ ! -d "$dir/runs" ] || finished=$(find "$dir/runs" -mindepth 1 -maxdepth 1 -type d ! -name '.tmp-*' | wc -l)
     echo "round $round, kill $done_kills after ${delay_ms} ms: $finished of 6 runs finished"
   done
   finish_round "$dir"
