@@ -50,11 +50,34 @@ void add_bounds(KktResiduals& r, const Eigen::Matrix<double, n, 1>& z,
 }
 
 /// x * 0 is 0 for finite x and NaN for NaN or +-inf, so the sum is 0 exactly when every entry is
-/// finite (no overflow, unlike summing the entries). Vectorises, where allFinite() does not.
-bool all_finite(const auto& m) { return m.size() == 0 || (m.array() * 0.0).sum() == 0.0; }
+/// finite (no overflow, unlike summing the entries). Four independent sums over the plain
+/// matrix's contiguous data keep the additions in flight (one sum is a chain of dependent adds).
+bool all_finite(const auto& m) {
+  const double* p = m.data();
+  const Eigen::Index n = m.size();
+  double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0;
+  const Eigen::Index n4 = n - n % 4;
+  Eigen::Index i = 0;
+  for (; i < n4; i += 4) {
+    a0 += p[i] * 0.0;
+    a1 += p[i + 1] * 0.0;
+    a2 += p[i + 2] * 0.0;
+    a3 += p[i + 3] * 0.0;
+  }
+  for (; i < n; ++i) a0 += p[i] * 0.0;
+  return (a0 + a1) + (a2 + a3) == 0.0;
+}
 
-/// Symmetry within a relative tolerance (data typed or computed in double).
-bool is_symmetric(const auto& m) {
+/// Symmetry within a relative tolerance (data typed or computed in double): the largest
+/// |m(i, j) - m(j, i)| at most 1e-9 (1 + the largest |m(i, j)|). Exactly symmetric data (the
+/// common case) is recognised by comparisons alone; false on a NaN.
+template <int n>
+bool is_symmetric(const Eigen::Matrix<double, n, n>& m) {
+  bool exact = true;
+  for (int j = 1; j < n; ++j) {
+    for (int i = 0; i < j; ++i) exact &= m(i, j) == m(j, i);
+  }
+  if (exact) return !std::isnan(m.diagonal().sum());
   const double scale = 1.0 + m.cwiseAbs().maxCoeff();
   return (m - m.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale;
 }

@@ -18,8 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <cstdio>
-#include <cstdlib>
+#include <cstring>
 
 #include <Eigen/Cholesky>
 
@@ -40,6 +39,7 @@ void load_bounds(BoundBlock<n>& blk, const Eigen::Matrix<double, n, 1>& bound, b
   blk.dt.setZero();
   blk.dlam.setZero();
   blk.corr.setZero();
+  blk.w.setZero();
 }
 
 /// Slack and multiplier from the current z: t = max(-sgn (z - bound), floor), lam = mu / t.
@@ -70,10 +70,13 @@ double bound_complementarity_max(const BoundBlock<n>& blk) {
   return blk.mask.cwiseProduct(blk.t).cwiseProduct(blk.lam).maxCoeff();
 }
 
+/// The block's barrier weights, kept in blk.w for the products that follow.
 template <int n>
-Eigen::Matrix<double, n, 1> bound_weight(const BoundBlock<n>& blk) {
-  return blk.mask.cwiseProduct(blk.lam.cwiseQuotient(blk.t));
+const Eigen::Matrix<double, n, 1>& set_bound_weight(BoundBlock<n>& blk) {
+  blk.w = blk.mask.cwiseProduct(blk.lam.cwiseQuotient(blk.t));
+  return blk.w;
 }
+
 
 template <int n>
 void bound_beta(BoundBlock<n>& blk, double sigma_mu) {
@@ -86,7 +89,7 @@ template <int n>
 void bound_recover(BoundBlock<n>& blk, const Eigen::Matrix<double, n, 1>& dz, double sgn) {
   const Eigen::Matrix<double, n, 1> a = sgn * dz;
   blk.dt = blk.mask.cwiseProduct(-blk.r - a);
-  blk.dlam = bound_weight(blk).cwiseProduct(a) + blk.beta;
+  blk.dlam = blk.w.cwiseProduct(a) + blk.beta;
 }
 
 /// Largest alpha in (0, cap] with v + alpha dv >= 0.
@@ -150,6 +153,70 @@ bool psd_cholesky(Eigen::Matrix<double, n, n>& A, int strict) {
   return true;
 }
 
+/// U with U'U = M for a symmetric PSD M given by its lower triangle (overwritten): psd_cholesky
+/// (no strict pivots; a flat direction gets a zero row of U), then U = L'.
+inline bool psd_cholesky_upper(StateMatrix& M, StateMatrix& U) {
+  if (!psd_cholesky<kStates>(M, 0)) return false;
+  U = M.transpose().triangularView<Eigen::Upper>();
+  return true;
+}
+
+/// y += P x with P = U'U.
+inline void gram_mul_add(const StateMatrix& U, const StateVector& x, StateVector& y) {
+  StateVector ux;
+  ux.noalias() = U.lazyProduct(x);
+  y.noalias() += U.transpose().lazyProduct(ux);
+}
+
+/// out = G x + D u (u may be null: no input terms) over the nonzero columns of G and D (both
+/// row-major: a row's entries are contiguous).
+void rows_mul(const ocp::Stage& st, const StageWork& S, const StateVector& x,
+              const InputVector* u, ocp::GeneralVector& out) {
+  const int ng = st.num_general();
+  out.resize(ng);
+  for (int r = 0; r < ng; ++r) {
+    double v = 0.0;
+    for (int a = 0; a < S.n_g_cols; ++a) v += st.G(r, S.g_cols[a]) * x(S.g_cols[a]);
+    if (u != nullptr) {
+      for (int a = 0; a < S.n_d_cols; ++a) v += st.D(r, S.d_cols[a]) * (*u)(S.d_cols[a]);
+    }
+    out(r) = v;
+  }
+}
+
+/// gx += G'v and (gu non-null) gu += D'v over the nonzero columns of G and D.
+void rows_tmul_add(const ocp::Stage& st, const StageWork& S, const ocp::GeneralVector& v,
+                   StateVector& gx, InputVector* gu) {
+  const int ng = st.num_general();
+  for (int a = 0; a < S.n_g_cols; ++a) {
+    const int c = S.g_cols[a];
+    double sum = 0.0;
+    for (int r = 0; r < ng; ++r) sum += st.G(r, c) * v(r);
+    gx(c) += sum;
+  }
+  if (gu == nullptr) return;
+  for (int a = 0; a < S.n_d_cols; ++a) {
+    const int c = S.d_cols[a];
+    double sum = 0.0;
+    for (int r = 0; r < ng; ++r) sum += st.D(r, c) * v(r);
+    (*gu)(c) += sum;
+  }
+}
+
+/// M += G' diag(d_eff) G on the nonzero columns of G (lower triangle and diagonal only).
+void add_row_weights(const ocp::Stage& st, const StageWork& S, StateMatrix& M) {
+  if (S.t.size() == 0) return;
+  for (int b = 0; b < S.n_g_cols; ++b) {
+    const int j = S.g_cols[b];
+    for (int a = 0; a <= b; ++a) {
+      const int i = S.g_cols[a];
+      double v = 0.0;
+      for (Eigen::Index r = 0; r < S.t.size(); ++r) v += st.G(r, i) * S.d_eff(r) * st.G(r, j);
+      M(j, i) += v;
+    }
+  }
+}
+
 constexpr int kRefinementPasses = 3;
 constexpr int kNoProgressIterations = 25;  // iterations without a better iterate -> stop
 
@@ -191,11 +258,45 @@ bool equality_basis(const ocp::EqualityMatrix& E, StageWork& S) {
   if (found != nz) return false;
   S.T.leftCols(nz) = S.Zb;
   S.T.rightCols(ne) = S.Yb;
+  S.Pe.setZero();
+  S.Pe.leftCols(ne) = -(S.Yb * S.RinvT);
+  S.Nu.setZero();
+  S.Nu.topRows(ne) = -(S.Rinv * S.Yb.transpose());
   S.nz = nz;
   return true;
 }
 
 }  // namespace
+
+void SparseStateMatrix::assign(const StateMatrix& A) {
+  int p = 0;
+  for (int j = 0; j < kStates; ++j) {
+    start[j] = p;
+    ext[j] = -1;
+    for (int i = 0; i < kStates; ++i) {
+      if (A(i, j) == 0.0) continue;
+      row[p] = i;
+      val[p++] = A(i, j);
+      ext[j] = i;
+    }
+  }
+  start[kStates] = p;
+}
+
+void SparseStateMatrix::mul_add(const StateVector& x, StateVector& y) const {
+  for (int j = 0; j < kStates; ++j) {
+    const double xj = x(j);
+    for (int p = start[j]; p < start[j + 1]; ++p) y(row[p]) += val[p] * xj;
+  }
+}
+
+void SparseStateMatrix::tmul_add(const StateVector& x, StateVector& y) const {
+  for (int j = 0; j < kStates; ++j) {
+    double v = 0.0;
+    for (int p = start[j]; p < start[j + 1]; ++p) v += val[p] * x(row[p]);
+    y(j) += v;
+  }
+}
 
 void RiccatiIpm::load_data(const ocp::OcpQp& qp) {
   N_ = qp.horizon;
@@ -220,9 +321,36 @@ void RiccatiIpm::load_data(const ocp::OcpQp& qp) {
     }
     for (int i = 0; i < ng; ++i) S.soft_mask(i) = st.soft(i) > 0.0 ? 1.0 : 0.0;
     const int ne = has_input ? st.num_equality() : 0;
-    S.T.setIdentity();
-    S.nz = kInputs;
-    if (ne > 0 && !equality_basis(st.E, S)) equality_rank_ok_ = false;
+    if (has_input) {
+      const auto same = [](const auto& a, const auto& b) {
+        return a.rows() == b.rows() && a.cols() == b.cols() &&
+               std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+      };
+      if (!(S.structure_valid && same(st.A, S.A_seen) && same(st.B, S.B_seen) &&
+            same(st.E, S.E_seen))) {
+        S.T.setIdentity();
+        S.nz = kInputs;
+        S.structure_eq_ok = ne == 0 || equality_basis(st.E, S);
+        S.As.assign(st.A);
+        S.BT.noalias() = st.B.lazyProduct(S.T);
+        S.A_seen = st.A;
+        S.B_seen = st.B;
+        S.E_seen = st.E;
+        S.structure_valid = true;
+      }
+      if (!S.structure_eq_ok) equality_rank_ok_ = false;
+    } else {
+      S.T.setIdentity();
+      S.nz = kInputs;
+      S.structure_valid = false;  // T and nz no longer match A_seen, B_seen, E_seen
+    }
+    S.n_g_cols = S.n_d_cols = 0;
+    for (int j = 0; j < kStates; ++j) {
+      if (ng > 0 && !st.G.col(j).isZero(0.0)) S.g_cols[S.n_g_cols++] = j;
+    }
+    for (int j = 0; j < kInputs; ++j) {
+      if (has_input && ng > 0 && !st.D.col(j).isZero(0.0)) S.d_cols[S.n_d_cols++] = j;
+    }
     for (auto* v : {&S.nu, &S.nu_lin, &S.r_eq, &S.rhs_eq, &S.acc_nu}) v->setZero(ne);
     S.x.setZero();
     S.u.setZero();
@@ -410,11 +538,9 @@ RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
     }
     const int ng = st.num_general();
     if (ng > 0) {
-      S.r_g.noalias() = st.G.lazyProduct(S.x);
-      if (has_input) S.r_g.noalias() += st.D.lazyProduct(S.u);
+      rows_mul(st, S, S.x, has_input ? &S.u : nullptr, S.r_g);
       S.r_g += S.t - S.s - st.g;
-      S.grad_x.noalias() += st.G.transpose().lazyProduct(S.lam);
-      if (has_input) S.grad_u.noalias() += st.D.transpose().lazyProduct(S.lam);
+      rows_tmul_add(st, S, S.lam, S.grad_x, has_input ? &S.grad_u : nullptr);
       S.r_w = S.soft_mask.cwiseProduct(st.soft - S.lam - S.lam_s);
       n.primal = std::max(n.primal, inf_norm(S.r_g));
       n.stationarity = std::max(n.stationarity, inf_norm(S.r_w));
@@ -436,9 +562,9 @@ RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
       n.lam_max = std::max(n.lam_max, terminal_.lam);
     }
     if (has_input) {
-      S.r_dyn.noalias() = st.A.lazyProduct(S.x);
+      S.r_dyn = st.b - stages_[k + 1].x;
+      S.As.mul_add(S.x, S.r_dyn);
       S.r_dyn.noalias() += st.B.lazyProduct(S.u);
-      S.r_dyn += st.b - stages_[k + 1].x;
       n.primal = std::max(n.primal, inf_norm(S.r_dyn));
       if (S.nu.size() > 0) {
         S.r_eq.noalias() = st.E.lazyProduct(S.u);
@@ -454,7 +580,7 @@ RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
     }
     if (k >= 1) {
       StateVector sx = S.grad_x - stages_[k - 1].pi;
-      if (has_input) sx.noalias() += st.A.transpose().lazyProduct(S.pi);
+      if (has_input) S.As.tmul_add(S.pi, sx);
       n.stationarity = std::max(n.stationarity, inf_norm(sx));
     }
   }
@@ -494,58 +620,63 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
     const ocp::Stage& st = qp.stages[N_];
     StageWork& SN = stages_[N_];
     StateMatrix PN = st.Q;
-    PN.diagonal() += bound_weight(SN.xl) + bound_weight(SN.xu);
-    if (SN.t.size() > 0) {
-      SN.DG = SN.d_eff.asDiagonal() * st.G;
-      PN.noalias() += st.G.transpose().lazyProduct(SN.DG);
-    }
+    PN.diagonal() += set_bound_weight(SN.xl) + set_bound_weight(SN.xu);
+    set_bound_weight(SN.ul);  // no inputs at k = N: zero weights
+    set_bound_weight(SN.uu);
+    add_row_weights(st, SN, PN);
     if (terminal_.active) {
       PN += (2.0 * terminal_.lam) * qp.terminal.P;
       PN.noalias() += ((terminal_.lam / terminal_.t) * terminal_.grad) * terminal_.grad.transpose();
     }
-    if (!PN.allFinite() || !psd_cholesky<kStates>(PN, 0)) return false;
-    SN.L = PN.triangularView<Eigen::Lower>();
+    if (!PN.allFinite() || !psd_cholesky_upper(PN, SN.U)) return false;
   }
 
   for (int k = N_ - 1; k >= 0; --k) {
     const ocp::Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
-    const StateMatrix& Ln = stages_[k + 1].L;
+    const StateMatrix& Un = stages_[k + 1].U;
     const int ng = static_cast<int>(S.t.size());
     const bool eq = S.nz < kInputs;
+    const int nz = S.nz;
 
-    // Stage Hessian blocks in u: R~ (Ht), S~ (St); Q~ goes straight into M.
+    // Stage Hessian blocks in u: R~ (Ht), S~ (St, only when D has a nonzero column); Q~ goes
+    // straight into M. Only the nonzero columns of D and G enter the products.
     S.Ht = st.R;
-    S.Ht.diagonal() += bound_weight(S.ul) + bound_weight(S.uu);
-    if (ng > 0) {
+    S.Ht.diagonal() += set_bound_weight(S.ul) + set_bound_weight(S.uu);
+    const bool cross = S.cross = ng > 0 && S.n_d_cols > 0;
+    if (cross) {
       S.DD = S.d_eff.asDiagonal() * st.D;
-      S.DG = S.d_eff.asDiagonal() * st.G;
-      S.Ht.noalias() += st.D.transpose().lazyProduct(S.DD);
-      S.St.noalias() = S.DD.transpose().lazyProduct(st.G);
+      for (int a = 0; a < S.n_d_cols; ++a) {
+        const int i = S.d_cols[a];
+        for (int b = 0; b < S.n_d_cols; ++b) S.Ht(i, S.d_cols[b]) += S.DD.col(i).dot(st.D.col(S.d_cols[b]));
+      }
+      S.St.setZero();
+      for (int a = 0; a < S.n_d_cols; ++a) {
+        const int i = S.d_cols[a];
+        for (int b = 0; b < S.n_g_cols; ++b) S.St(i, S.g_cols[b]) = S.DD.col(i).dot(st.G.col(S.g_cols[b]));
+      }
     } else {
       S.St.setZero();
     }
 
-    // Y = L'[B T  A] and M = RSQ + Y'Y in blocks: Mww (inputs), Mxw, Mxx. At k = 0 the state
-    // blocks are not needed (dx_0 = 0).
-    const bool with_x = k >= 1;
+    // Y = U_{k+1} [B T  A] = [Yw Yx] and M = RSQ + Y'Y in blocks: Mww (free inputs), Mxw,
+    // Mxx. Yx = U A takes only A's nonzeros (column axpys). All other products are fixed-size
+    // column dots (U is upper triangular with zeros below). At k = 0 the state blocks are not
+    // needed (dx_0 = 0).
     InputMatrix Yw;
-    if (eq) {
-      const InputMatrix BT = st.B.lazyProduct(S.T);
-      Yw.noalias() = Ln.transpose().lazyProduct(BT);
-    } else {
-      Yw.noalias() = Ln.transpose().lazyProduct(st.B);
-    }
+    Yw.noalias() = Un.lazyProduct(S.BT);
     InputSquare Mww;
-    Mww.noalias() = Yw.transpose().lazyProduct(Yw);
     if (eq) {
       const InputSquare HT = S.Ht.lazyProduct(S.T);
-      Mww.noalias() += S.T.transpose().lazyProduct(HT);
+      Mww.noalias() = S.T.transpose().lazyProduct(HT);
     } else {
-      Mww += S.Ht;
+      Mww = S.Ht;
+    }
+    for (int j = 0; j < nz; ++j) {
+      for (int i = j; i < nz; ++i) Mww(i, j) += Yw.col(i).dot(Yw.col(j));
     }
     // Inputs fixed by the equality: unit pivot, no coupling.
-    for (int j = S.nz; j < kInputs; ++j) {
+    for (int j = nz; j < kInputs; ++j) {
       Mww.row(j).setZero();
       Mww.col(j).setZero();
       Mww(j, j) = 1.0;
@@ -559,31 +690,51 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
       S.Lv.diagonal().array() += 1e-12 * Mww.diagonal().cwiseAbs().maxCoeff();
       if (!psd_cholesky<kInputs>(S.Lv, kInputs)) return false;
     }
-    if (!with_x) continue;
-
-    StateMatrix Yx;
-    Yx.noalias() = Ln.transpose().lazyProduct(st.A);
-    Eigen::Matrix<double, kStates, kInputs> Mxw;
-    Mxw.noalias() = Yx.transpose().lazyProduct(Yw);
-    if (eq) {
-      Mxw.noalias() += S.St.transpose().lazyProduct(S.T);
-    } else {
-      Mxw += S.St.transpose();
-    }
-    for (int j = S.nz; j < kInputs; ++j) Mxw.col(j).setZero();
-    // Lxv = Mxw Lv^-T (column by column), then the Schur complement P_k = Mxx - Lxv Lxv'.
+    // Lvi = Lv^-1 (lower triangular, column by column).
+    S.Lvi.setZero();
     for (int j = 0; j < kInputs; ++j) {
-      StateVector c = Mxw.col(j);
-      for (int l = 0; l < j; ++l) c -= S.Lv(j, l) * S.Lxv.col(l);
-      S.Lxv.col(j) = c / S.Lv(j, j);
+      S.Lvi(j, j) = 1.0 / S.Lv(j, j);
+      for (int i = j + 1; i < kInputs; ++i) {
+        double v = 0.0;
+        for (int l = j; l < i; ++l) v += S.Lv(i, l) * S.Lvi(l, j);
+        S.Lvi(i, j) = -v / S.Lv(i, i);
+      }
     }
+    if (k == 0) {
+      set_bound_weight(S.xl);  // masked out at k = 0: zero weights
+      set_bound_weight(S.xu);
+      continue;
+    }
+
+    const SparseStateMatrix& A = S.As;
+    StateMatrix Yx;
+    for (int j = 0; j < kStates; ++j) {
+      auto y = Yx.col(j);
+      y.setZero();
+      for (int p = A.start[j]; p < A.start[j + 1]; ++p) y += A.val[p] * Un.col(A.row[p]);
+    }
+    // Mxw = Yx'Yw + S~'T (the fixed inputs' columns are 0), then Lxv = Mxw Lv^-T.
+    Eigen::Matrix<double, kStates, kInputs> Mxw;
+    for (int j = 0; j < kInputs; ++j) {
+      for (int i = 0; i < kStates; ++i) {
+        double c = 0.0;
+        if (j < nz) {
+          c = Yx.col(i).dot(Yw.col(j));
+          if (cross) c += eq ? S.St.col(i).dot(S.T.col(j)) : S.St(j, i);
+        }
+        Mxw(i, j) = c;
+      }
+    }
+    S.Lxv.noalias() = Mxw.lazyProduct(S.Lvi.transpose());
+    // The Schur complement P_k = Q~ + Yx'Yx - Lxv Lxv' (upper triangle), then P_k = U_k'U_k.
     StateMatrix Mxx = st.Q;
-    Mxx.diagonal() += bound_weight(S.xl) + bound_weight(S.xu);
-    Mxx.noalias() += Yx.transpose().lazyProduct(Yx);
-    if (ng > 0) Mxx.noalias() += st.G.transpose().lazyProduct(S.DG);
     Mxx.noalias() -= S.Lxv.lazyProduct(S.Lxv.transpose());
-    if (!Mxx.allFinite() || !psd_cholesky<kStates>(Mxx, 0)) return false;
-    S.L = Mxx.triangularView<Eigen::Lower>();
+    for (int j = 0; j < kStates; ++j) {
+      for (int i = j; i < kStates; ++i) Mxx(i, j) += Yx.col(i).dot(Yx.col(j));
+    }
+    Mxx.diagonal() += set_bound_weight(S.xl) + set_bound_weight(S.xu);
+    add_row_weights(st, S, Mxx);
+    if (!Mxx.allFinite() || !psd_cholesky_upper(Mxx, S.U)) return false;
   }
   return true;
 }
@@ -614,13 +765,12 @@ void RiccatiIpm::build_rhs(const ocp::OcpQp& qp, double sigma_mu) {
       }
     }
     S.rhs_x = S.grad_x + S.xu.beta - S.xl.beta;
-    if (ng > 0) S.rhs_x.noalias() += st.G.transpose().lazyProduct(S.beta_eff);
     if (k < N_) {
       S.rhs_u = S.grad_u + S.uu.beta - S.ul.beta;
-      if (ng > 0) S.rhs_u.noalias() += st.D.transpose().lazyProduct(S.beta_eff);
       S.rhs_dyn = S.r_dyn;
       S.rhs_eq = S.r_eq;
     }
+    if (ng > 0) rows_tmul_add(st, S, S.beta_eff, S.rhs_x, k < N_ ? &S.rhs_u : nullptr);
   }
   if (terminal_.active) {
     const double rc = terminal_.lam * terminal_.t + terminal_.corr - sigma_mu;
@@ -634,20 +784,19 @@ void RiccatiIpm::apply_hessian(const ocp::OcpQp& qp, int k, StateVector& hx,
   const ocp::Stage& st = qp.stages[k];
   const StageWork& S = stages_[k];
   hx.noalias() = st.Q.lazyProduct(S.dx);
-  hx += (bound_weight(S.xl) + bound_weight(S.xu)).cwiseProduct(S.dx);
+  hx += (S.xl.w + S.xu.w).cwiseProduct(S.dx);
   const int ng = static_cast<int>(S.t.size());
   if (k < N_) {
     hu.noalias() = st.R.lazyProduct(S.du);
-    hu += (bound_weight(S.ul) + bound_weight(S.uu)).cwiseProduct(S.du);
+    hu += (S.ul.w + S.uu.w).cwiseProduct(S.du);
   } else {
     hu.setZero();
   }
   if (ng > 0) {
-    ocp::GeneralVector adz = st.G.lazyProduct(S.dx);
-    if (k < N_) adz.noalias() += st.D.lazyProduct(S.du);
+    ocp::GeneralVector adz;
+    rows_mul(st, S, S.dx, k < N_ ? &S.du : nullptr, adz);
     adz = adz.cwiseProduct(S.d_eff);
-    hx.noalias() += st.G.transpose().lazyProduct(adz);
-    if (k < N_) hu.noalias() += st.D.transpose().lazyProduct(adz);
+    rows_tmul_add(st, S, adz, hx, k < N_ ? &hu : nullptr);
   }
   if (k == N_ && terminal_.active) {
     hx.noalias() += (2.0 * terminal_.lam) * (qp.terminal.P.lazyProduct(S.dx));
@@ -666,13 +815,13 @@ void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp, bool with_nu) {
     const bool eq = S.nz < kInputs;
     StateVector c = S.rhs_dyn;
     if (eq) {
-      S.du_p.noalias() = -(S.Yb.lazyProduct(S.RinvT.lazyProduct(S.rhs_eq)));
+      S.du_p.setZero();
+      for (Eigen::Index c = 0; c < S.rhs_eq.size(); ++c) S.du_p += S.rhs_eq(c) * S.Pe.col(c);
       c.noalias() += st.B.lazyProduct(S.du_p);
     }
-    // vbar = p_{k+1} + P_{k+1} c, P = L L'.
-    const StateVector Ltc = Sn.L.transpose().lazyProduct(c);
+    // vbar = p_{k+1} + P_{k+1} c, P = U'U.
     StateVector vbar = Sn.p;
-    vbar.noalias() += Sn.L.lazyProduct(Ltc);
+    gram_mul_add(Sn.U, c, vbar);
     InputVector gu = S.rhs_u;
     gu.noalias() += st.B.transpose().lazyProduct(vbar);
     if (eq) gu.noalias() += S.Ht.lazyProduct(S.du_p);
@@ -683,16 +832,11 @@ void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp, bool with_nu) {
     } else {
       gw = gu;
     }
-    // lw = Lv^-1 gw (forward substitution).
-    for (int j = 0; j < kInputs; ++j) {
-      double v = gw(j);
-      for (int l = 0; l < j; ++l) v -= S.Lv(j, l) * S.lw(l);
-      S.lw(j) = v / S.Lv(j, j);
-    }
+    S.lw.noalias() = S.Lvi.lazyProduct(gw);
     if (k >= 1) {
       S.p = S.rhs_x;
-      S.p.noalias() += st.A.transpose().lazyProduct(vbar);
-      if (eq) S.p.noalias() += S.St.transpose().lazyProduct(S.du_p);
+      S.As.tmul_add(vbar, S.p);
+      if (eq && S.cross) S.p.noalias() += S.St.transpose().lazyProduct(S.du_p);
       S.p.noalias() -= S.Lxv.lazyProduct(S.lw);
     }
   }
@@ -705,14 +849,9 @@ void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp, bool with_nu) {
     const bool eq = S.nz < kInputs;
     InputVector rw = S.lw;
     if (k >= 1) rw.noalias() += S.Lxv.transpose().lazyProduct(S.dx);
-    // dw = -Lv^-T rw (back substitution; the fixed inputs' entries come out 0).
+    // dw = -Lv^-T rw (the fixed inputs' entries come out 0).
     InputVector dw;
-    for (int j = kInputs - 1; j >= 0; --j) {
-      double v = rw(j);
-      for (int l = j + 1; l < kInputs; ++l) v -= S.Lv(l, j) * dw(l);
-      dw(j) = v / S.Lv(j, j);
-    }
-    dw = -dw;
+    dw.noalias() = -(S.Lvi.transpose().lazyProduct(rw));
     if (eq) {
       S.du = S.du_p;
       S.du.noalias() += S.T.lazyProduct(dw);
@@ -720,11 +859,10 @@ void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp, bool with_nu) {
       S.du = dw;
     }
     Sn.dx = S.rhs_dyn;
-    Sn.dx.noalias() += st.A.lazyProduct(S.dx);
+    S.As.mul_add(S.dx, Sn.dx);
     Sn.dx.noalias() += st.B.lazyProduct(S.du);
-    const StateVector Ltdx = Sn.L.transpose().lazyProduct(Sn.dx);
     S.pi_lin = Sn.p;
-    S.pi_lin.noalias() += Sn.L.lazyProduct(Ltdx);
+    gram_mul_add(Sn.U, Sn.dx, S.pi_lin);
   }
   stages_[N_].du.setZero();
   if (!with_nu) return;
@@ -737,7 +875,8 @@ void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp, bool with_nu) {
     apply_hessian(qp, k, hx, hu);
     hu += S.rhs_u;
     hu.noalias() += qp.stages[k].B.transpose().lazyProduct(S.pi_lin);
-    S.nu_lin.noalias() = -S.Rinv * (S.Yb.transpose().lazyProduct(hu));
+    const InputVector nu = S.Nu.lazyProduct(hu);
+    S.nu_lin = nu.head(S.nu_lin.size());
   }
 }
 
@@ -752,7 +891,7 @@ double RiccatiIpm::condensed_residual(const ocp::OcpQp& qp) {
     apply_hessian(qp, k, hx, hu);
     if (k >= 1) {
       S.rhs_x += hx - stages_[k - 1].pi_lin;
-      if (k < N_) S.rhs_x.noalias() += st.A.transpose().lazyProduct(S.pi_lin);
+      if (k < N_) S.As.tmul_add(S.pi_lin, S.rhs_x);
       res = std::max(res, inf_norm(S.rhs_x));
     }
     if (k < N_) {
@@ -763,7 +902,7 @@ double RiccatiIpm::condensed_residual(const ocp::OcpQp& qp) {
         S.rhs_eq.noalias() += st.E.lazyProduct(S.du);
         res = std::max(res, inf_norm(S.rhs_eq));
       }
-      S.rhs_dyn.noalias() += st.A.lazyProduct(S.dx);
+      S.As.mul_add(S.dx, S.rhs_dyn);
       S.rhs_dyn.noalias() += st.B.lazyProduct(S.du);
       S.rhs_dyn -= stages_[k + 1].dx;
       res = std::max({res, inf_norm(S.rhs_u), inf_norm(S.rhs_dyn)});
@@ -782,8 +921,8 @@ void RiccatiIpm::recover_inequalities(const ocp::OcpQp& qp) {
     bound_recover(S.uu, S.du, 1.0);
     const int ng = static_cast<int>(S.t.size());
     if (ng == 0) continue;
-    ocp::GeneralVector adz = st.G.lazyProduct(S.dx);
-    if (k < N_) adz.noalias() += st.D.lazyProduct(S.du);
+    ocp::GeneralVector adz;
+    rows_mul(st, S, S.dx, k < N_ ? &S.du : nullptr, adz);
     for (int i = 0; i < ng; ++i) {
       const double dg = S.lam(i) / S.t(i);
       if (S.soft_mask(i) > 0.0) {
@@ -1038,7 +1177,6 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
     // Complementarity is relative to the mean multiplier (Ipopt's s_c): it bounds the slack of
     // weakly active constraints, which one large multiplier elsewhere must not loosen.
     scale_iter_ = std::max(scale_dual_, n.multiplier_max);
-    if (getenv("RDBG")) fprintf(stderr, "it %d stat %.3e prim %.3e comp %.3e mu %.3e mmax %.3e\n", it, n.stationarity, n.primal, n.complementarity, n.mu, n.multiplier_max);
     const double scale_comp = std::max(scale_dual_, n.lam_mean);
     if (n.stationarity <= tol * scale_iter_ && n.primal <= tol * scale_primal_ &&
         n.complementarity <= tol * scale_comp) {

@@ -26,6 +26,21 @@ using NullMatrix =
 using EqSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, ocp::kMaxEquality,
                                ocp::kMaxEquality>;  ///< ne x ne
 
+/// The nonzeros of a kStates x kStates matrix column by column (found once per solve): the
+/// dynamics A of the MPC (a discretised double integrator chain) has 24 of 100. ext[j] is the
+/// last nonzero row of column j (-1: an empty column).
+struct SparseStateMatrix {
+  int start[kStates + 1] = {};
+  int row[kStates * kStates] = {};
+  double val[kStates * kStates] = {};
+  int ext[kStates] = {};
+  void assign(const StateMatrix& A);
+  /// y += A x
+  void mul_add(const StateVector& x, StateVector& y) const;
+  /// y += A' x
+  void tmul_add(const StateVector& x, StateVector& y) const;
+};
+
 /// A set of simple bounds sgn * (z - bound) <= 0 written as sgn * (z - bound) + t = 0, t >= 0,
 /// with multiplier lam >= 0. Infinite bounds are masked out (mask 0, t 1, lam 0, bound 0).
 template <int n>
@@ -35,6 +50,7 @@ struct BoundBlock {
   Vec r;                    // primal residual sgn * (z - bound) + t
   Vec beta, dt, dlam;       // Newton: dlam = (lam / t) * sgn * dz + beta
   Vec corr;                 // Mehrotra second-order term dt_aff * dlam_aff
+  Vec w;                    // barrier weight mask * lam / t (set by factorize)
 };
 
 /// Per-stage iterates, residuals, Riccati factors and directions (allocated once).
@@ -57,10 +73,22 @@ struct StageWork {
   ocp::GeneralVector d_eff, beta_eff, beta_g, beta_s, corr, corr_s;
   ocp::GeneralVector dt, dlam, ds, dlam_s;
   // Square-root Riccati factors of the stage Hessian over (w, x), w = T' u: its Cholesky factor
-  // is [Lv 0; Lxv L] with L = chol(P_k) (for k = N: of the terminal Hessian).
-  InputSquare Lv;
+  // is [Lv 0; Lxv U'] with P_k = U'U, U upper triangular (for k = N: of the terminal Hessian).
+  InputSquare Lv, Lvi;  // Lvi = Lv^-1: the vector passes multiply, no division chains
   Eigen::Matrix<double, kStates, kInputs> Lxv;
-  StateMatrix L;
+  StateMatrix U;
+  // Structure of the stage's data (iteration independent, set in load_data): A's nonzeros,
+  // B T, the columns of G and of D that hold a nonzero (the halfplanes touch x and y only).
+  SparseStateMatrix As;
+  InputMatrix BT;
+  // The A, B, E the structure above (and the equality basis below) were computed from: a
+  // solve whose data match (the MPC's dynamics and yaw equality never change) reuses them.
+  bool structure_valid = false, structure_eq_ok = true;
+  StateMatrix A_seen;
+  InputMatrix B_seen;
+  ocp::EqualityMatrix E_seen;
+  int g_cols[kStates] = {}, d_cols[kInputs] = {};
+  int n_g_cols = 0, n_d_cols = 0;
   StateVector p;                   // linear term of the cost-to-go
   InputSquare Ht;                  // R~: R + input barriers + D' d D
   CrossMatrix St;                  // S~: D' d G
@@ -80,6 +108,10 @@ struct StageWork {
   InputEqMatrix Yb;    // orthonormal basis of range(E'), E' = Yb R
   NullMatrix Zb;       // orthonormal basis of null(E)
   EqSquare Rinv, RinvT;
+  // The same maps zero-padded to fixed size: du_p = Pe e_res (columns >= ne zero) and
+  // nu = Nu g (rows >= ne zero), Pe = -Yb R^-T, Nu = -R^-1 Yb'.
+  InputSquare Pe = InputSquare::Zero(), Nu = InputSquare::Zero();
+  bool cross = false;  // D has a nonzero column: S~ = D' d G is not zero
   // Directions.
   StateVector dx, pi_lin;
   InputVector du;
