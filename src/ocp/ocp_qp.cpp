@@ -125,10 +125,10 @@ double objective(const OcpQp& qp, const OcpSolution& sol) {
   for (int k = 0; k <= N; ++k) {
     const Stage& st = qp.stages[k];
     const StateVector& x = sol.x[k];
-    f += 0.5 * x.dot(st.Q * x) + st.q.dot(x);
+    f += 0.5 * x.dot(st.Q.lazyProduct(x)) + st.q.dot(x);
     if (k < N) {
       const InputVector& u = sol.u[k];
-      f += 0.5 * u.dot(st.R * u) + st.r.dot(u);
+      f += 0.5 * u.dot(st.R.lazyProduct(u)) + st.r.dot(u);
     }
     for (int i = 0; i < st.num_general(); ++i)
       if (is_soft(st.soft(i))) f += st.soft(i) * sol.s[k](i);
@@ -157,22 +157,31 @@ KktResiduals kkt_residuals(const OcpQp& qp, const OcpSolution& sol) {
     assert(terminal || sol.nu[k].size() == st.num_equality());
 
     // Gradients of the Lagrangian in x_k and u_k, accumulated term by term.
-    StateVector gx = st.Q * x + st.q;
+    // (lazyProduct: coefficient-wise fixed-size products, not Eigen's general GEMV kernel.)
+    StateVector gx = st.q;
+    gx.noalias() += st.Q.lazyProduct(x);
     InputVector gu = InputVector::Zero();
     if (k == 0) gx -= sol.lam0;
     if (k > 0) gx -= sol.pi[k - 1];
     if (!terminal) {
       const InputVector& u = sol.u[k];
-      gu = st.R * u + st.r + st.B.transpose() * sol.pi[k];
-      gx += st.A.transpose() * sol.pi[k];
+      gu = st.r;
+      gu.noalias() += st.R.lazyProduct(u);
+      gu.noalias() += st.B.transpose().lazyProduct(sol.pi[k]);
+      gx.noalias() += st.A.transpose().lazyProduct(sol.pi[k]);
       // Dynamics x_{k+1} = A x + B u + b.
-      r.primal = std::max(r.primal, inf_norm(st.A * x + st.B * u + st.b - sol.x[k + 1]));
+      StateVector dyn = st.b - sol.x[k + 1];
+      dyn.noalias() += st.A.lazyProduct(x);
+      dyn.noalias() += st.B.lazyProduct(u);
+      r.primal = std::max(r.primal, inf_norm(dyn));
       add_bounds<kInputs>(r, u, st.u_lb, st.u_ub, sol.mu_u_lb[k], sol.mu_u_ub[k], gu);
       // Input equalities E u = e.
       const int ne = st.num_equality();
       if (ne > 0) {
-        gu += st.E.transpose() * sol.nu[k];
-        r.primal = std::max(r.primal, inf_norm(st.E * u - st.e));
+        gu.noalias() += st.E.transpose().lazyProduct(sol.nu[k]);
+        EqualityVector eq = -st.e;
+        eq.noalias() += st.E.lazyProduct(u);
+        r.primal = std::max(r.primal, inf_norm(eq));
       }
     }
     if (k > 0) add_bounds<kStates>(r, x, st.x_lb, st.x_ub, sol.mu_x_lb[k], sol.mu_x_ub[k], gx);

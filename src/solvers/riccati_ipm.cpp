@@ -17,8 +17,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <cstring>
+#include <limits>
+#include <utility>
 
 #include <Eigen/Cholesky>
 
@@ -32,14 +33,13 @@ void load_bounds(BoundBlock<n>& blk, const Eigen::Matrix<double, n, 1>& bound, b
     blk.mask(i) = finite ? 1.0 : 0.0;
     blk.bound(i) = finite ? bound(i) : 0.0;
   }
+  // beta, dt, dlam and w are assigned in full (build_rhs, recover_inequalities, factorize)
+  // before anything reads them; r is not assigned for the blocks that do not exist (x at
+  // k = 0, u at k = N) and stays zero there.
   blk.t.setOnes();
   blk.lam.setZero();
   blk.r.setZero();
-  blk.beta.setZero();
-  blk.dt.setZero();
-  blk.dlam.setZero();
   blk.corr.setZero();
-  blk.w.setZero();
 }
 
 /// Slack and multiplier from the current z: t = max(-sgn (z - bound), floor), lam = mu / t.
@@ -141,9 +141,10 @@ bool psd_cholesky(Eigen::Matrix<double, n, n>& A, int strict) {
       for (int i = j; i < n; ++i) A(i, j) = 0.0;
       continue;
     }
+    // 1 / sqrt(d) = sqrt(d) / d: the square root and the division run side by side.
     const double ljj = std::sqrt(d);
+    const double inv = ljj * (1.0 / d);
     A(j, j) = ljj;
-    const double inv = 1.0 / ljj;
     for (int i = j + 1; i < n; ++i) {
       double v = A(i, j);
       for (int l = 0; l < j; ++l) v -= A(i, l) * A(j, l);
@@ -153,10 +154,35 @@ bool psd_cholesky(Eigen::Matrix<double, n, n>& A, int strict) {
   return true;
 }
 
+/// Column J of psd_cholesky<kStates>(A, 0) (the same operations in the same order), with
+/// fixed-length column segments: L(J.., J) = A(J.., J) - sum_l L(J.., l) L(J, l),
+/// then the pivot test and the scaling.
+template <int J>
+bool psd_cholesky_column(StateMatrix& A) {
+  constexpr int m = kStates - J;
+  const double a_jj = A(J, J);
+  auto c = A.col(J).template tail<m>();
+  for (int l = 0; l < J; ++l) c -= A(J, l) * A.col(l).template tail<m>();
+  const double d = c(0);
+  if (!(d > 1e-14 * std::abs(a_jj))) {
+    if (std::isnan(d)) return false;
+    c.setZero();
+    return true;
+  }
+  const double ljj = std::sqrt(d);  // 1 / ljj = ljj / d: square root and division side by side
+  c(0) = ljj;
+  c.template tail<m - 1>() *= ljj * (1.0 / d);
+  return true;
+}
+template <int... J>
+bool psd_cholesky_states(StateMatrix& A, std::integer_sequence<int, J...>) {
+  return (psd_cholesky_column<J>(A) && ...);
+}
+
 /// U with U'U = M for a symmetric PSD M given by its lower triangle (overwritten): psd_cholesky
 /// (no strict pivots; a flat direction gets a zero row of U), then U = L'.
 inline bool psd_cholesky_upper(StateMatrix& M, StateMatrix& U) {
-  if (!psd_cholesky<kStates>(M, 0)) return false;
+  if (!psd_cholesky_states(M, std::make_integer_sequence<int, kStates>{})) return false;
   U = M.transpose().triangularView<Eigen::Upper>();
   return true;
 }
@@ -168,39 +194,62 @@ inline void gram_mul_add(const StateMatrix& U, const StateVector& x, StateVector
   y.noalias() += U.transpose().lazyProduct(ux);
 }
 
-/// out = G x + D u (u may be null: no input terms) over the nonzero columns of G and D (both
-/// row-major: a row's entries are contiguous).
+// Products with upper triangular factors, unrolled at compile time over the column index so
+// that every column segment has a fixed length (column l of an upper triangular matrix has
+// l + 1 entries): Y' Z and the lower triangle of Y'Y for an upper triangular Y.
+
+/// M(i, j) = Y(:, i)' Z(:, j), j < nz, for an upper triangular Y (Z dense).
+template <int... I>
+void upper_t_times(const StateMatrix& Y, const InputMatrix& Z, int nz,
+                   Eigen::Matrix<double, kStates, kInputs>& M, std::integer_sequence<int, I...>) {
+  for (int j = 0; j < nz; ++j) {
+    ((M(I, j) = Y.col(I).template head<I + 1>().dot(Z.col(j).template head<I + 1>())), ...);
+  }
+}
+
+/// M(i, j) += Y(:, i)' Y(:, j) for i >= j, Y upper triangular: the overlap is rows 0..j.
+template <int J>
+void upper_gram_column(const StateMatrix& Y, StateMatrix& M) {
+  const auto yj = Y.col(J).template head<J + 1>();
+  for (int i = J; i < kStates; ++i) M(i, J) += Y.col(i).template head<J + 1>().dot(yj);
+}
+template <int... J>
+void upper_gram(const StateMatrix& Y, StateMatrix& M, std::integer_sequence<int, J...>) {
+  (upper_gram_column<J>(Y, M), ...);
+}
+
+/// Lower triangle of M -= X(:, 0..nz) X(:, 0..nz)' (column J from row J down: fixed lengths).
+template <int J>
+void lower_rank_update_column(const Eigen::Matrix<double, kStates, kInputs>& X, int nz,
+                              StateMatrix& M) {
+  auto m = M.col(J).template tail<kStates - J>();
+  for (int l = 0; l < nz; ++l) m -= X(J, l) * X.col(l).template tail<kStates - J>();
+}
+template <int... J>
+void lower_rank_update(const Eigen::Matrix<double, kStates, kInputs>& X, int nz, StateMatrix& M,
+                       std::integer_sequence<int, J...>) {
+  (lower_rank_update_column<J>(X, nz, M), ...);
+}
+
+using StateIndices = std::make_integer_sequence<int, kStates>;
+
+/// out = G x + D u (u may be null: no input terms) over the nonzero columns of G and D (their
+/// contiguous copies Gc, Dc).
 void rows_mul(const ocp::Stage& st, const StageWork& S, const StateVector& x,
               const InputVector* u, ocp::GeneralVector& out) {
-  const int ng = st.num_general();
-  out.resize(ng);
-  for (int r = 0; r < ng; ++r) {
-    double v = 0.0;
-    for (int a = 0; a < S.n_g_cols; ++a) v += st.G(r, S.g_cols[a]) * x(S.g_cols[a]);
-    if (u != nullptr) {
-      for (int a = 0; a < S.n_d_cols; ++a) v += st.D(r, S.d_cols[a]) * (*u)(S.d_cols[a]);
-    }
-    out(r) = v;
-  }
+  out.setZero(st.num_general());
+  for (int a = 0; a < S.n_g_cols; ++a) out += x(S.g_cols[a]) * S.Gc.col(a);
+  if (u == nullptr) return;
+  for (int a = 0; a < S.n_d_cols; ++a) out += (*u)(S.d_cols[a]) * S.Dc.col(a);
 }
 
 /// gx += G'v and (gu non-null) gu += D'v over the nonzero columns of G and D.
 void rows_tmul_add(const ocp::Stage& st, const StageWork& S, const ocp::GeneralVector& v,
                    StateVector& gx, InputVector* gu) {
-  const int ng = st.num_general();
-  for (int a = 0; a < S.n_g_cols; ++a) {
-    const int c = S.g_cols[a];
-    double sum = 0.0;
-    for (int r = 0; r < ng; ++r) sum += st.G(r, c) * v(r);
-    gx(c) += sum;
-  }
+  (void)st;
+  for (int a = 0; a < S.n_g_cols; ++a) gx(S.g_cols[a]) += S.Gc.col(a).dot(v);
   if (gu == nullptr) return;
-  for (int a = 0; a < S.n_d_cols; ++a) {
-    const int c = S.d_cols[a];
-    double sum = 0.0;
-    for (int r = 0; r < ng; ++r) sum += st.D(r, c) * v(r);
-    (*gu)(c) += sum;
-  }
+  for (int a = 0; a < S.n_d_cols; ++a) (*gu)(S.d_cols[a]) += S.Dc.col(a).dot(v);
 }
 
 /// M += G' diag(d_eff) G on the nonzero columns of G (lower triangle and diagonal only).
@@ -281,21 +330,8 @@ void SparseStateMatrix::assign(const StateMatrix& A) {
     }
   }
   start[kStates] = p;
-}
-
-void SparseStateMatrix::mul_add(const StateVector& x, StateVector& y) const {
-  for (int j = 0; j < kStates; ++j) {
-    const double xj = x(j);
-    for (int p = start[j]; p < start[j + 1]; ++p) y(row[p]) += val[p] * xj;
-  }
-}
-
-void SparseStateMatrix::tmul_add(const StateVector& x, StateVector& y) const {
-  for (int j = 0; j < kStates; ++j) {
-    double v = 0.0;
-    for (int p = start[j]; p < start[j + 1]; ++p) v += val[p] * x(row[p]);
-    y(j) += v;
-  }
+  upper = true;
+  for (int j = 0; j < kStates; ++j) upper = upper && ext[j] <= j;
 }
 
 void RiccatiIpm::load_data(const ocp::OcpQp& qp) {
@@ -314,18 +350,30 @@ void RiccatiIpm::load_data(const ocp::OcpQp& qp) {
     load_bounds(S.ul, st.u_lb, has_input);
     load_bounds(S.uu, st.u_ub, has_input);
     const int ng = st.num_general();
-    for (auto* v : {&S.t, &S.lam, &S.s, &S.lam_s, &S.soft_mask, &S.r_g, &S.r_w, &S.d_eff,
-                    &S.beta_eff, &S.beta_g, &S.beta_s, &S.corr, &S.corr_s, &S.dt, &S.dlam,
-                    &S.ds, &S.dlam_s}) {
-      v->setZero(ng);
+    // Sized only: initialize, compute_residuals, factorize, build_rhs and recover_inequalities
+    // assign every entry of these before anything reads them.
+    for (auto* v : {&S.r_g, &S.r_w, &S.d_eff, &S.beta_eff, &S.beta_g, &S.beta_s, &S.dt,
+                    &S.dlam, &S.ds, &S.dlam_s}) {
+      v->resize(ng);
     }
-    for (int i = 0; i < ng; ++i) S.soft_mask(i) = st.soft(i) > 0.0 ? 1.0 : 0.0;
+    for (auto* v : {&S.t, &S.lam, &S.s, &S.lam_s, &S.soft_mask, &S.corr, &S.corr_s}) v->resize(ng);
+    for (int i = 0; i < ng; ++i) {
+      S.soft_mask(i) = st.soft(i) > 0.0 ? 1.0 : 0.0;
+      S.t(i) = S.lam(i) = S.s(i) = S.lam_s(i) = S.corr(i) = S.corr_s(i) = 0.0;
+    }
     const int ne = has_input ? st.num_equality() : 0;
+    const auto same = [](const auto& a, const auto& b) {
+      return a.rows() == b.rows() && a.cols() == b.cols() &&
+             std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+    };
+    if (!(S.weights_valid && same(st.Q, S.Q_seen) && same(st.R, S.R_seen))) {
+      S.Q_seen = st.Q;
+      S.R_seen = st.R;
+      S.q_diag = StateMatrix(st.Q.diagonal().asDiagonal()) == st.Q;
+      S.r_diag = InputSquare(st.R.diagonal().asDiagonal()) == st.R;
+      S.weights_valid = true;
+    }
     if (has_input) {
-      const auto same = [](const auto& a, const auto& b) {
-        return a.rows() == b.rows() && a.cols() == b.cols() &&
-               std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
-      };
       if (!(S.structure_valid && same(st.A, S.A_seen) && same(st.B, S.B_seen) &&
             same(st.E, S.E_seen))) {
         S.T.setIdentity();
@@ -344,14 +392,31 @@ void RiccatiIpm::load_data(const ocp::OcpQp& qp) {
       S.nz = kInputs;
       S.structure_valid = false;  // T and nz no longer match A_seen, B_seen, E_seen
     }
+    // The columns of G and D with a nonzero (G and D are row-major: one pass over the rows).
+    bool g_nonzero[kStates] = {}, d_nonzero[kInputs] = {};
+    for (int r = 0; r < ng; ++r) {
+      for (int j = 0; j < kStates; ++j) g_nonzero[j] = g_nonzero[j] || st.G(r, j) != 0.0;
+      if (has_input) {
+        for (int j = 0; j < kInputs; ++j) d_nonzero[j] = d_nonzero[j] || st.D(r, j) != 0.0;
+      }
+    }
     S.n_g_cols = S.n_d_cols = 0;
     for (int j = 0; j < kStates; ++j) {
-      if (ng > 0 && !st.G.col(j).isZero(0.0)) S.g_cols[S.n_g_cols++] = j;
+      if (g_nonzero[j]) S.g_cols[S.n_g_cols++] = j;
     }
     for (int j = 0; j < kInputs; ++j) {
-      if (has_input && ng > 0 && !st.D.col(j).isZero(0.0)) S.d_cols[S.n_d_cols++] = j;
+      if (d_nonzero[j]) S.d_cols[S.n_d_cols++] = j;
     }
-    for (auto* v : {&S.nu, &S.nu_lin, &S.r_eq, &S.rhs_eq, &S.acc_nu}) v->setZero(ne);
+    S.Gc.resize(ng, S.n_g_cols);
+    for (int a = 0; a < S.n_g_cols; ++a) S.Gc.col(a) = st.G.col(S.g_cols[a]);
+    S.Dc.resize(ng, S.n_d_cols);
+    for (int a = 0; a < S.n_d_cols; ++a) S.Dc.col(a) = st.D.col(S.d_cols[a]);
+    for (auto* v : {&S.r_eq, &S.rhs_eq, &S.acc_nu}) v->resize(ne);  // assigned before read
+    S.nu.resize(ne);
+    S.nu_lin.resize(ne);
+    for (int i = 0; i < ne; ++i) {
+      S.nu(i) = S.nu_lin(i) = 0.0;
+    }
     S.x.setZero();
     S.u.setZero();
     S.pi.setZero();
@@ -393,7 +458,9 @@ void RiccatiIpm::initialize(const ocp::OcpQp& qp, const ocp::OcpSolution* ws, bo
       stages_[k + 1].x = ws->x[k + 1];
     } else {
       for (int i = 0; i < kInputs; ++i) S.u(i) = std::clamp(0.0, st.u_lb(i), st.u_ub(i));
-      stages_[k + 1].x = st.A * S.x + st.B * S.u + st.b;
+      stages_[k + 1].x = st.b;
+      stages_[k + 1].x.noalias() += st.A.lazyProduct(S.x);
+      stages_[k + 1].x.noalias() += st.B.lazyProduct(S.u);
     }
     if (duals) {
       S.pi = ws->pi[k];
@@ -446,8 +513,9 @@ void RiccatiIpm::initialize(const ocp::OcpQp& qp, const ocp::OcpSolution* ws, bo
     }
     const int ng = st.num_general();
     if (ng == 0) continue;
-    ocp::GeneralVector c = st.G * S.x - st.g;
-    if (k < N_) c.noalias() += st.D.lazyProduct(S.u);
+    ocp::GeneralVector c;
+    rows_mul(st, S, S.x, k < N_ ? &S.u : nullptr, c);
+    c -= st.g;
     for (int i = 0; i < ng; ++i) {
       if (S.soft_mask(i) > 0.0) {
         // s >= floor with t = s - c >= floor; lam + lam_s = w exactly.
@@ -528,11 +596,19 @@ RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
     const ocp::Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
     const bool has_input = k < N_;
-    S.grad_x.noalias() = st.Q.lazyProduct(S.x);
+    if (S.q_diag) {
+      S.grad_x = st.Q.diagonal().cwiseProduct(S.x);
+    } else {
+      S.grad_x.noalias() = st.Q.lazyProduct(S.x);
+    }
     S.grad_x += st.q;
     if (k >= 1) bound_pair_residuals(S.xl, S.xu, S.x, S.grad_x, n, comp_sum, lam_sum);
     if (has_input) {
-      S.grad_u.noalias() = st.R.lazyProduct(S.u);
+      if (S.r_diag) {
+        S.grad_u = st.R.diagonal().cwiseProduct(S.u);
+      } else {
+        S.grad_u.noalias() = st.R.lazyProduct(S.u);
+      }
       S.grad_u += st.r;
       bound_pair_residuals(S.ul, S.uu, S.u, S.grad_u, n, comp_sum, lam_sum);
     }
@@ -563,7 +639,7 @@ RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
     }
     if (has_input) {
       S.r_dyn = st.b - stages_[k + 1].x;
-      S.As.mul_add(S.x, S.r_dyn);
+      S.r_dyn.noalias() += st.A.lazyProduct(S.x);
       S.r_dyn.noalias() += st.B.lazyProduct(S.u);
       n.primal = std::max(n.primal, inf_norm(S.r_dyn));
       if (S.nu.size() > 0) {
@@ -580,7 +656,7 @@ RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
     }
     if (k >= 1) {
       StateVector sx = S.grad_x - stages_[k - 1].pi;
-      if (has_input) S.As.tmul_add(S.pi, sx);
+      if (has_input) sx.noalias() += st.A.transpose().lazyProduct(S.pi);
       n.stationarity = std::max(n.stationarity, inf_norm(sx));
     }
   }
@@ -615,32 +691,15 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
     }
   }
 
-  // Terminal stage: P_N = Q_N + barrier terms (+ 2 lam_T P + (lam_T / t_T) grad grad').
-  {
-    const ocp::Stage& st = qp.stages[N_];
-    StageWork& SN = stages_[N_];
-    StateMatrix PN = st.Q;
-    PN.diagonal() += set_bound_weight(SN.xl) + set_bound_weight(SN.xu);
-    set_bound_weight(SN.ul);  // no inputs at k = N: zero weights
-    set_bound_weight(SN.uu);
-    add_row_weights(st, SN, PN);
-    if (terminal_.active) {
-      PN += (2.0 * terminal_.lam) * qp.terminal.P;
-      PN.noalias() += ((terminal_.lam / terminal_.t) * terminal_.grad) * terminal_.grad.transpose();
-    }
-    if (!PN.allFinite() || !psd_cholesky_upper(PN, SN.U)) return false;
-  }
-
-  for (int k = N_ - 1; k >= 0; --k) {
+  // Everything of a stage's Hessian that does not depend on the cost-to-go, for every stage
+  // first: the recursion below then carries only the work that has to wait for P_{k+1}.
+  for (int k = 0; k < N_; ++k) {
     const ocp::Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
-    const StateMatrix& Un = stages_[k + 1].U;
     const int ng = static_cast<int>(S.t.size());
     const bool eq = S.nz < kInputs;
-    const int nz = S.nz;
-
-    // Stage Hessian blocks in u: R~ (Ht), S~ (St, only when D has a nonzero column); Q~ goes
-    // straight into M. Only the nonzero columns of D and G enter the products.
+    // R~ (Ht) and S~ (St, only when D has a nonzero column). Only the nonzero columns of D
+    // and G enter the products.
     S.Ht = st.R;
     S.Ht.diagonal() += set_bound_weight(S.ul) + set_bound_weight(S.uu);
     const bool cross = S.cross = ng > 0 && S.n_d_cols > 0;
@@ -658,6 +717,49 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
     } else {
       S.St.setZero();
     }
+    if (eq) {
+      const InputSquare HT = S.Ht.lazyProduct(S.T);
+      S.Mww0.noalias() = S.T.transpose().lazyProduct(HT);
+    } else {
+      S.Mww0 = S.Ht;
+    }
+    // Inputs fixed by the equality: unit pivot, no coupling.
+    for (int j = S.nz; j < kInputs; ++j) {
+      S.Mww0.row(j).setZero();
+      S.Mww0.col(j).setZero();
+      S.Mww0(j, j) = 1.0;
+    }
+    if (k == 0) {
+      set_bound_weight(S.xl);  // masked out at k = 0: zero weights
+      set_bound_weight(S.xu);
+      continue;
+    }
+    S.Qt = st.Q;
+    S.Qt.diagonal() += set_bound_weight(S.xl) + set_bound_weight(S.xu);
+    add_row_weights(st, S, S.Qt);
+  }
+
+  // Terminal stage: P_N = Q_N + barrier terms (+ 2 lam_T P + (lam_T / t_T) grad grad').
+  {
+    const ocp::Stage& st = qp.stages[N_];
+    StageWork& SN = stages_[N_];
+    StateMatrix PN = st.Q;
+    PN.diagonal() += set_bound_weight(SN.xl) + set_bound_weight(SN.xu);
+    set_bound_weight(SN.ul);  // no inputs at k = N: zero weights
+    set_bound_weight(SN.uu);
+    add_row_weights(st, SN, PN);
+    if (terminal_.active) {
+      PN += (2.0 * terminal_.lam) * qp.terminal.P;
+      PN.noalias() += ((terminal_.lam / terminal_.t) * terminal_.grad) * terminal_.grad.transpose();
+    }
+    if (!PN.allFinite() || !psd_cholesky_upper(PN, SN.U)) return false;
+  }
+
+  for (int k = N_ - 1; k >= 0; --k) {
+    StageWork& S = stages_[k];
+    const StateMatrix& Un = stages_[k + 1].U;
+    const int nz = S.nz;
+    const bool cross = S.cross, eq = nz < kInputs;
 
     // Y = U_{k+1} [B T  A] = [Yw Yx] and M = RSQ + Y'Y in blocks: Mww (free inputs), Mxw,
     // Mxx. Yx = U A takes only A's nonzeros (column axpys). All other products are fixed-size
@@ -665,21 +767,9 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
     // needed (dx_0 = 0).
     InputMatrix Yw;
     Yw.noalias() = Un.lazyProduct(S.BT);
-    InputSquare Mww;
-    if (eq) {
-      const InputSquare HT = S.Ht.lazyProduct(S.T);
-      Mww.noalias() = S.T.transpose().lazyProduct(HT);
-    } else {
-      Mww = S.Ht;
-    }
+    InputSquare Mww = S.Mww0;
     for (int j = 0; j < nz; ++j) {
       for (int i = j; i < nz; ++i) Mww(i, j) += Yw.col(i).dot(Yw.col(j));
-    }
-    // Inputs fixed by the equality: unit pivot, no coupling.
-    for (int j = nz; j < kInputs; ++j) {
-      Mww.row(j).setZero();
-      Mww.col(j).setZero();
-      Mww(j, j) = 1.0;
     }
     if (!Mww.allFinite()) return false;
     S.Lv = Mww;
@@ -692,19 +782,15 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
     }
     // Lvi = Lv^-1 (lower triangular, column by column).
     S.Lvi.setZero();
+    for (int j = 0; j < kInputs; ++j) S.Lvi(j, j) = 1.0 / S.Lv(j, j);  // independent divisions
     for (int j = 0; j < kInputs; ++j) {
-      S.Lvi(j, j) = 1.0 / S.Lv(j, j);
       for (int i = j + 1; i < kInputs; ++i) {
         double v = 0.0;
         for (int l = j; l < i; ++l) v += S.Lv(i, l) * S.Lvi(l, j);
-        S.Lvi(i, j) = -v / S.Lv(i, i);
+        S.Lvi(i, j) = -v * S.Lvi(i, i);
       }
     }
-    if (k == 0) {
-      set_bound_weight(S.xl);  // masked out at k = 0: zero weights
-      set_bound_weight(S.xu);
-      continue;
-    }
+    if (k == 0) continue;
 
     const SparseStateMatrix& A = S.As;
     StateMatrix Yx;
@@ -714,27 +800,35 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
       for (int p = A.start[j]; p < A.start[j + 1]; ++p) y += A.val[p] * Un.col(A.row[p]);
     }
     // Mxw = Yx'Yw + S~'T (the fixed inputs' columns are 0), then Lxv = Mxw Lv^-T.
+    // With an upper triangular A, Yx = U A is upper triangular too.
     Eigen::Matrix<double, kStates, kInputs> Mxw;
-    for (int j = 0; j < kInputs; ++j) {
-      for (int i = 0; i < kStates; ++i) {
-        double c = 0.0;
-        if (j < nz) {
-          c = Yx.col(i).dot(Yw.col(j));
-          if (cross) c += eq ? S.St.col(i).dot(S.T.col(j)) : S.St(j, i);
-        }
-        Mxw(i, j) = c;
+    if (A.upper) {
+      upper_t_times(Yx, Yw, nz, Mxw, StateIndices{});
+    } else {
+      for (int j = 0; j < nz; ++j) {
+        for (int i = 0; i < kStates; ++i) Mxw(i, j) = Yx.col(i).dot(Yw.col(j));
+      }
+    }
+    for (int j = nz; j < kInputs; ++j) Mxw.col(j).setZero();
+    if (cross) {
+      for (int j = 0; j < nz; ++j) {
+        for (int i = 0; i < kStates; ++i) Mxw(i, j) += eq ? S.St.col(i).dot(S.T.col(j)) : S.St(j, i);
       }
     }
     S.Lxv.noalias() = Mxw.lazyProduct(S.Lvi.transpose());
     // The Schur complement P_k = Q~ + Yx'Yx - Lxv Lxv' (upper triangle), then P_k = U_k'U_k.
-    StateMatrix Mxx = st.Q;
-    Mxx.noalias() -= S.Lxv.lazyProduct(S.Lxv.transpose());
-    for (int j = 0; j < kStates; ++j) {
-      for (int i = j; i < kStates; ++i) Mxx(i, j) += Yx.col(i).dot(Yx.col(j));
+    StateMatrix Mxx = S.Qt;
+    lower_rank_update(S.Lxv, nz, Mxx, StateIndices{});
+    if (A.upper) {
+      upper_gram(Yx, Mxx, StateIndices{});
+    } else {
+      for (int j = 0; j < kStates; ++j) {
+        for (int i = j; i < kStates; ++i) Mxx(i, j) += Yx.col(i).dot(Yx.col(j));
+      }
     }
-    Mxx.diagonal() += set_bound_weight(S.xl) + set_bound_weight(S.xu);
-    add_row_weights(st, S, Mxx);
-    if (!Mxx.allFinite() || !psd_cholesky_upper(Mxx, S.U)) return false;
+    // An Inf or NaN anywhere in Mxx shows on its diagonal (a Gram or rank update puts every
+    // entry's square there); the factorisation itself fails on a NaN pivot.
+    if (!Mxx.diagonal().allFinite() || !psd_cholesky_upper(Mxx, S.U)) return false;
   }
   return true;
 }
@@ -783,11 +877,19 @@ void RiccatiIpm::apply_hessian(const ocp::OcpQp& qp, int k, StateVector& hx,
                                InputVector& hu) const {
   const ocp::Stage& st = qp.stages[k];
   const StageWork& S = stages_[k];
-  hx.noalias() = st.Q.lazyProduct(S.dx);
+  if (S.q_diag) {
+    hx = st.Q.diagonal().cwiseProduct(S.dx);
+  } else {
+    hx.noalias() = st.Q.lazyProduct(S.dx);
+  }
   hx += (S.xl.w + S.xu.w).cwiseProduct(S.dx);
   const int ng = static_cast<int>(S.t.size());
   if (k < N_) {
-    hu.noalias() = st.R.lazyProduct(S.du);
+    if (S.r_diag) {
+      hu = st.R.diagonal().cwiseProduct(S.du);
+    } else {
+      hu.noalias() = st.R.lazyProduct(S.du);
+    }
     hu += (S.ul.w + S.uu.w).cwiseProduct(S.du);
   } else {
     hu.setZero();
@@ -835,7 +937,7 @@ void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp, bool with_nu) {
     S.lw.noalias() = S.Lvi.lazyProduct(gw);
     if (k >= 1) {
       S.p = S.rhs_x;
-      S.As.tmul_add(vbar, S.p);
+      S.p.noalias() += st.A.transpose().lazyProduct(vbar);
       if (eq && S.cross) S.p.noalias() += S.St.transpose().lazyProduct(S.du_p);
       S.p.noalias() -= S.Lxv.lazyProduct(S.lw);
     }
@@ -859,7 +961,7 @@ void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp, bool with_nu) {
       S.du = dw;
     }
     Sn.dx = S.rhs_dyn;
-    S.As.mul_add(S.dx, Sn.dx);
+    Sn.dx.noalias() += st.A.lazyProduct(S.dx);
     Sn.dx.noalias() += st.B.lazyProduct(S.du);
     S.pi_lin = Sn.p;
     gram_mul_add(Sn.U, Sn.dx, S.pi_lin);
@@ -870,9 +972,13 @@ void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp, bool with_nu) {
   for (int k = 0; k < N_; ++k) {
     StageWork& S = stages_[k];
     if (S.nu.size() == 0) continue;
-    StateVector hx;
     InputVector hu;
-    apply_hessian(qp, k, hx, hu);
+    if (S.cross) {
+      StateVector hx;
+      apply_hessian(qp, k, hx, hu);
+    } else {
+      hu.noalias() = S.Ht.lazyProduct(S.du);  // without D the u-block of the Hessian is R~
+    }
     hu += S.rhs_u;
     hu.noalias() += qp.stages[k].B.transpose().lazyProduct(S.pi_lin);
     const InputVector nu = S.Nu.lazyProduct(hu);
@@ -891,7 +997,7 @@ double RiccatiIpm::condensed_residual(const ocp::OcpQp& qp) {
     apply_hessian(qp, k, hx, hu);
     if (k >= 1) {
       S.rhs_x += hx - stages_[k - 1].pi_lin;
-      if (k < N_) S.As.tmul_add(S.pi_lin, S.rhs_x);
+      if (k < N_) S.rhs_x.noalias() += st.A.transpose().lazyProduct(S.pi_lin);
       res = std::max(res, inf_norm(S.rhs_x));
     }
     if (k < N_) {
@@ -902,7 +1008,7 @@ double RiccatiIpm::condensed_residual(const ocp::OcpQp& qp) {
         S.rhs_eq.noalias() += st.E.lazyProduct(S.du);
         res = std::max(res, inf_norm(S.rhs_eq));
       }
-      S.As.mul_add(S.dx, S.rhs_dyn);
+      S.rhs_dyn.noalias() += st.A.lazyProduct(S.dx);
       S.rhs_dyn.noalias() += st.B.lazyProduct(S.du);
       S.rhs_dyn -= stages_[k + 1].dx;
       res = std::max({res, inf_norm(S.rhs_u), inf_norm(S.rhs_dyn)});

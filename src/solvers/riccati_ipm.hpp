@@ -34,11 +34,8 @@ struct SparseStateMatrix {
   int row[kStates * kStates] = {};
   double val[kStates * kStates] = {};
   int ext[kStates] = {};
+  bool upper = false;  // no nonzero below the diagonal: U A is upper triangular for upper U
   void assign(const StateMatrix& A);
-  /// y += A x
-  void mul_add(const StateVector& x, StateVector& y) const;
-  /// y += A' x
-  void tmul_add(const StateVector& x, StateVector& y) const;
 };
 
 /// A set of simple bounds sgn * (z - bound) <= 0 written as sgn * (z - bound) + t = 0, t >= 0,
@@ -87,10 +84,19 @@ struct StageWork {
   StateMatrix A_seen;
   InputMatrix B_seen;
   ocp::EqualityMatrix E_seen;
+  // Q and R diagonal (the MPC's weights are): their products take the diagonal only.
+  bool q_diag = false, r_diag = false, weights_valid = false;
+  StateMatrix Q_seen;
+  InputSquare R_seen;
   int g_cols[kStates] = {}, d_cols[kInputs] = {};
   int n_g_cols = 0, n_d_cols = 0;
+  // Those columns, contiguous (G and D are row-major): Gc.col(a) = G.col(g_cols[a]).
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, ocp::kMaxGeneral, kStates> Gc;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, ocp::kMaxGeneral, kInputs> Dc;
   StateVector p;                   // linear term of the cost-to-go
   InputSquare Ht;                  // R~: R + input barriers + D' d D
+  InputSquare Mww0;                // T'R~T with the fixed inputs' unit pivots (lower triangle)
+  StateMatrix Qt;                  // Q~: Q + state barriers + G' d G (lower triangle)
   CrossMatrix St;                  // S~: D' d G
   ocp::GeneralStateMatrix DG;      // diag(d_eff) G
   ocp::GeneralInputMatrix DD;      // diag(d_eff) D
