@@ -1018,6 +1018,8 @@ double RiccatiIpm::condensed_residual(const ocp::OcpQp& qp) {
 }
 
 void RiccatiIpm::recover_inequalities(const ocp::OcpQp& qp) {
+  // The largest step to the boundary is taken stage by stage while the directions are at hand.
+  double alpha = 1e300;
   for (int k = 0; k <= N_; ++k) {
     const ocp::Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
@@ -1026,7 +1028,10 @@ void RiccatiIpm::recover_inequalities(const ocp::OcpQp& qp) {
     bound_recover(S.ul, S.du, -1.0);
     bound_recover(S.uu, S.du, 1.0);
     const int ng = static_cast<int>(S.t.size());
-    if (ng == 0) continue;
+    if (ng == 0) {
+      alpha = stage_max_step(S, alpha);
+      continue;
+    }
     ocp::GeneralVector adz;
     rows_mul(st, S, S.dx, k < N_ ? &S.du : nullptr, adz);
     for (int i = 0; i < ng; ++i) {
@@ -1046,12 +1051,16 @@ void RiccatiIpm::recover_inequalities(const ocp::OcpQp& qp) {
         S.dlam(i) = dg * adz(i) + S.beta_g(i);
       }
     }
+    alpha = stage_max_step(S, alpha);
   }
   if (terminal_.active) {
     const double adz = terminal_.grad.dot(stages_[N_].dx);
     terminal_.dt = -terminal_.r - adz;
     terminal_.dlam = terminal_.lam / terminal_.t * adz + terminal_.beta;
+    if (terminal_.dt < 0.0) alpha = std::min(alpha, -terminal_.t / terminal_.dt);
+    if (terminal_.dlam < 0.0) alpha = std::min(alpha, -terminal_.lam / terminal_.dlam);
   }
+  max_step_ = alpha;
 }
 
 void RiccatiIpm::solve_newton(const ocp::OcpQp& qp, double sigma_mu, int refinement_passes) {
@@ -1097,24 +1106,15 @@ void RiccatiIpm::solve_newton(const ocp::OcpQp& qp, double sigma_mu, int refinem
   recover_inequalities(qp);
 }
 
-double RiccatiIpm::max_step() const {
-  double alpha = 1e300;
-  for (int k = 0; k <= N_; ++k) {
-    const StageWork& S = stages_[k];
-    alpha = bound_step(S.xl, alpha);
-    alpha = bound_step(S.xu, alpha);
-    alpha = bound_step(S.ul, alpha);
-    alpha = bound_step(S.uu, alpha);
-    alpha = step_to_boundary(S.t, S.dt, alpha);
-    alpha = step_to_boundary(S.lam, S.dlam, alpha);
-    alpha = step_to_boundary(S.s, S.ds, alpha);  // hard rows: s = ds = 0
-    alpha = step_to_boundary(S.lam_s, S.dlam_s, alpha);
-  }
-  if (terminal_.active) {
-    if (terminal_.dt < 0.0) alpha = std::min(alpha, -terminal_.t / terminal_.dt);
-    if (terminal_.dlam < 0.0) alpha = std::min(alpha, -terminal_.lam / terminal_.dlam);
-  }
-  return alpha;
+double RiccatiIpm::stage_max_step(const StageWork& S, double alpha) {
+  alpha = bound_step(S.xl, alpha);
+  alpha = bound_step(S.xu, alpha);
+  alpha = bound_step(S.ul, alpha);
+  alpha = bound_step(S.uu, alpha);
+  alpha = step_to_boundary(S.t, S.dt, alpha);
+  alpha = step_to_boundary(S.lam, S.dlam, alpha);
+  alpha = step_to_boundary(S.s, S.ds, alpha);  // hard rows: s = ds = 0
+  return step_to_boundary(S.lam_s, S.dlam_s, alpha);
 }
 
 double RiccatiIpm::mu_after(double alpha) const {
@@ -1320,7 +1320,7 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
     }
     // Mehrotra predictor (affine scaling, sigma = 0) ...
     solve_newton(qp, 0.0, 0);
-    const double alpha_aff = std::min(1.0, max_step());
+    const double alpha_aff = std::min(1.0, max_step_);
     const double mu_aff = mu_after(alpha_aff);
     const double sigma = std::clamp(std::pow(mu_aff / n.mu, 3.0), 0.0, 1.0);
     // ... and corrector with the same factorisation.
@@ -1329,7 +1329,7 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
     const double sigma_mu = std::max(sigma * n.mu, 0.1 * tol * scale_comp);
     store_corrector_terms();
     solve_newton(qp, sigma_mu, kRefinementPasses);
-    const double alpha = std::min(1.0, options_.fraction_to_boundary * max_step());
+    const double alpha = std::min(1.0, options_.fraction_to_boundary * max_step_);
     take_step(alpha);
     // No progress for several iterations: blocked by constraints that cannot hold.
     stalled = alpha < 1e-10 ? stalled + 1 : 0;

@@ -170,7 +170,8 @@ class RiccatiIpm {
   double condensed_residual(const ocp::OcpQp& qp);  // rhs_* += K z (in place), its norm
   void apply_hessian(const ocp::OcpQp& qp, int k, StateVector& hx, InputVector& hu) const;
   void recover_inequalities(const ocp::OcpQp& qp);
-  double max_step() const;
+  /// Largest alpha <= cap keeping one stage's slacks and multipliers nonnegative.
+  static double stage_max_step(const StageWork& S, double cap);
   double mu_after(double alpha) const;
   void store_corrector_terms();
   void take_step(double alpha);
@@ -185,6 +186,7 @@ class RiccatiIpm {
   double scale_iter_ = 1.0;  // scale_dual_ and the current multipliers
   std::vector<StageWork> stages_;  // capacity: largest N + 1 seen
   TerminalWork terminal_;
+  double max_step_ = 0.0;  // of the last recover_inequalities: the step to the boundary
 };
 
 }  // namespace quadmpc::solvers::QUADMPC_RICCATI_NS
