@@ -667,10 +667,11 @@ RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
 }
 
 bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
-  // Square-root Riccati recursion (as in HPIPM): with P_{k+1} = L L', stage k's Hessian over
-  // (w, x), w = T' u the input in the basis T = [null(E) range(E')], is
-  //   M = [T'(R~ + B'PB)T  T'(S~ + B'PA); .  Q~ + A'PA] = RSQ + Y'Y,  Y = L'[B T  A],
-  // whose Cholesky factor [Lv 0; Lxv Lx] gives P_k = Lx Lx' directly: every P_k is PSD by
+  // Square-root Riccati recursion (as in HPIPM): with P_{k+1} = U'U (U upper triangular, the
+  // transpose of the Cholesky factor), stage k's Hessian over (w, x), w = T' u the input in the
+  // basis T = [null(E) range(E')], is
+  //   M = [T'(R~ + B'PB)T  T'(S~ + B'PA); .  Q~ + A'PA] = RSQ + Y'Y,  Y = U [B T  A],
+  // whose Cholesky factor [Lv 0; Lxv U_k'] gives P_k = U_k'U_k directly: every P_k is PSD by
   // construction, however large the barrier weights (lam / t up to 1e16) get. The inputs fixed
   // by the equality (the range(E') part of w) are taken out of M (unit pivot, no coupling) and
   // enter the vector pass as a known offset. R~, S~, Q~ are R, 0, Q plus the bounds' barrier

@@ -98,8 +98,7 @@ struct StageWork {
   InputSquare Mww0;                // T'R~T with the fixed inputs' unit pivots (lower triangle)
   StateMatrix Qt;                  // Q~: Q + state barriers + G' d G (lower triangle)
   CrossMatrix St;                  // S~: D' d G
-  ocp::GeneralStateMatrix DG;      // diag(d_eff) G
-  ocp::GeneralInputMatrix DD;      // diag(d_eff) D
+  ocp::GeneralInputMatrix DD;      // diag(d_eff) D (only when D has a nonzero column)
   InputVector lw, du_p;            // Lv^-1 g_w; the inputs fixed by the equality
   InputSquare T = InputSquare::Identity();  // [Zb Yb]: null(E) then range(E')
   int nz = kInputs;                         // columns of Zb (free inputs)
