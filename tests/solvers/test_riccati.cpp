@@ -286,6 +286,31 @@ TEST(Riccati, RandomFeasibleQpsHaveSmallResiduals) {
               static_cast<double>(iterations) / kProblems, worst);
 }
 
+// The workspace caches what depends only on A, B, E, Q, R (B T, the equality basis, A's
+// nonzeros, diagonal weights) and leaves most per-row vectors unzeroed between solves: a solver
+// reused across problems whose data, sizes and horizons all change must give exactly what a
+// fresh solver gives, iteration for iteration.
+TEST(Riccati, AReusedSolverGivesExactlyWhatAFreshOneGives) {
+  auto reused = make_riccati_solver(tight_settings());
+  for (int seed = 0; seed < 40; ++seed) {
+    const int N = 5 + (seed * 11) % 21;
+    const int ng = (seed * 5) % 7;
+    const int ne = (seed / 2) % 3;
+    const ocp::OcpQp qp = riccati_test::random_problem(5000 + seed, N, ng, ne, seed % 3 == 0);
+    ocp::OcpSolution a, b;
+    const SolveResult ra = reused->solve(qp, nullptr, a);
+    const SolveResult rb = make_riccati_solver(tight_settings())->solve(qp, nullptr, b);
+    ASSERT_EQ(ra.status, rb.status) << "seed " << seed;
+    EXPECT_EQ(ra.iterations, rb.iterations) << "seed " << seed;
+    for (int k = 0; k < N; ++k) {
+      EXPECT_TRUE((a.u[k].array() == b.u[k].array()).all()) << "seed " << seed << ", u[" << k << "]";
+    }
+    for (int k = 0; k <= N; ++k) {
+      EXPECT_TRUE((a.x[k].array() == b.x[k].array()).all()) << "seed " << seed << ", x[" << k << "]";
+    }
+  }
+}
+
 // ----------------------------------------------------------------------------------------
 // Warm start, workspace growth, iteration limit, bad input.
 
