@@ -968,7 +968,10 @@ void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp, bool with_nu) {
     gram_mul_add(Sn.U, Sn.dx, S.pi_lin);
   }
   stages_[N_].du.setZero();
-  if (!with_nu) return;
+  if (with_nu) compute_nu(qp);
+}
+
+void RiccatiIpm::compute_nu(const ocp::OcpQp& qp) {
   // nu from the stage's u-stationarity (least squares on range(E')).
   for (int k = 0; k < N_; ++k) {
     StageWork& S = stages_[k];
@@ -1070,41 +1073,43 @@ void RiccatiIpm::solve_newton(const ocp::OcpQp& qp, double sigma_mu, int refinem
   // multipliers for its step length: nu_lin is left out there.
   const bool with_nu = refinement_passes > 0;
   riccati_solve(qp, with_nu);
+  if (refinement_passes > 0) refine(qp, refinement_passes);
+  recover_inequalities(qp);
+}
+
+void RiccatiIpm::refine(const ocp::OcpQp& qp, int refinement_passes) {
   // Iterative refinement on the condensed system (the Riccati solve is linear in its
   // right-hand side): near convergence lam / t reaches 1e10 and one pass leaves residuals of
   // eps * cond; each pass solves K dz = -residual with the same factors and adds dz.
-  if (refinement_passes > 0) {
-    const double target = 1e-2 * settings_.tolerance * scale_iter_;
-    double res = condensed_residual(qp);
-    if (res > target) {
+  const double target = 1e-2 * settings_.tolerance * scale_iter_;
+  double res = condensed_residual(qp);
+  if (res > target) {
+    for (int k = 0; k <= N_; ++k) {
+      StageWork& S = stages_[k];
+      S.acc_dx = S.dx;
+      S.acc_du = S.du;
+      S.acc_pi = S.pi_lin;
+      S.acc_nu = S.nu_lin;
+    }
+    for (int pass = 0; pass < refinement_passes && res > target; ++pass) {
+      riccati_solve(qp, true);
       for (int k = 0; k <= N_; ++k) {
         StageWork& S = stages_[k];
-        S.acc_dx = S.dx;
-        S.acc_du = S.du;
-        S.acc_pi = S.pi_lin;
-        S.acc_nu = S.nu_lin;
+        S.acc_dx += S.dx;
+        S.acc_du += S.du;
+        S.acc_pi += S.pi_lin;
+        S.acc_nu += S.nu_lin;
       }
-      for (int pass = 0; pass < refinement_passes && res > target; ++pass) {
-        riccati_solve(qp, true);
-        for (int k = 0; k <= N_; ++k) {
-          StageWork& S = stages_[k];
-          S.acc_dx += S.dx;
-          S.acc_du += S.du;
-          S.acc_pi += S.pi_lin;
-          S.acc_nu += S.nu_lin;
-        }
-        res = condensed_residual(qp);
-      }
-      for (int k = 0; k <= N_; ++k) {
-        StageWork& S = stages_[k];
-        S.dx = S.acc_dx;
-        S.du = S.acc_du;
-        S.pi_lin = S.acc_pi;
-        S.nu_lin = S.acc_nu;
-      }
+      res = condensed_residual(qp);
+    }
+    for (int k = 0; k <= N_; ++k) {
+      StageWork& S = stages_[k];
+      S.dx = S.acc_dx;
+      S.du = S.acc_du;
+      S.pi_lin = S.acc_pi;
+      S.nu_lin = S.acc_nu;
     }
   }
-  recover_inequalities(qp);
 }
 
 double RiccatiIpm::stage_max_step(const StageWork& S, double alpha) {
@@ -1116,6 +1121,32 @@ double RiccatiIpm::stage_max_step(const StageWork& S, double alpha) {
   alpha = step_to_boundary(S.lam, S.dlam, alpha);
   alpha = step_to_boundary(S.s, S.ds, alpha);  // hard rows: s = ds = 0
   return step_to_boundary(S.lam_s, S.dlam_s, alpha);
+}
+
+template <int n>
+double bound_complementarity_after(const BoundBlock<n>& blk, double alpha) {
+  return blk.mask
+      .cwiseProduct((blk.t + alpha * blk.dt).cwiseProduct(blk.lam + alpha * blk.dlam))
+      .maxCoeff();
+}
+
+double RiccatiIpm::complementarity_after(double alpha) const {
+  double worst = 0.0;
+  for (int k = 0; k <= N_; ++k) {
+    const StageWork& S = stages_[k];
+    worst = std::max({worst, bound_complementarity_after(S.xl, alpha),
+                      bound_complementarity_after(S.xu, alpha),
+                      bound_complementarity_after(S.ul, alpha),
+                      bound_complementarity_after(S.uu, alpha)});
+    if (S.t.size() > 0) {
+      worst = std::max({worst, (S.t + alpha * S.dt).cwiseProduct(S.lam + alpha * S.dlam).maxCoeff(),
+                        (S.s + alpha * S.ds).cwiseProduct(S.lam_s + alpha * S.dlam_s).maxCoeff()});
+    }
+  }
+  if (terminal_.active) {
+    worst = std::max(worst, (terminal_.t + alpha * terminal_.dt) * (terminal_.lam + alpha * terminal_.dlam));
+  }
+  return worst;
 }
 
 double RiccatiIpm::mu_after(double alpha) const {
@@ -1321,6 +1352,19 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
     }
     // Mehrotra predictor (affine scaling, sigma = 0) ...
     solve_newton(qp, 0.0, 0);
+    // The affine step alone is enough when it already lands within the tolerance: the QP's
+    // residuals are linear, so after a step alpha they are (1 - alpha) times the current ones,
+    // and the complementarity products are evaluated exactly. The corrector is then skipped.
+    {
+      const double alpha = std::min(1.0, options_.fraction_to_boundary * max_step_);
+      const double rest = 1.0 - alpha, margin = 0.5 * tol;
+      if (rest * n.primal <= margin * scale_primal_ && rest * n.stationarity <= margin * scale_iter_ &&
+          complementarity_after(alpha) <= margin * scale_comp) {
+        compute_nu(qp);
+        take_step(alpha);
+        continue;
+      }
+    }
     const double alpha_aff = std::min(1.0, max_step_);
     const double mu_aff = mu_after(alpha_aff);
     const double sigma = std::clamp(std::pow(mu_aff / n.mu, 3.0), 0.0, 1.0);

@@ -166,12 +166,15 @@ class RiccatiIpm {
   void build_rhs(const ocp::OcpQp& qp, double sigma_mu);
   /// rhs_* -> dx, du, pi_lin (and nu_lin when with_nu).
   void riccati_solve(const ocp::OcpQp& qp, bool with_nu);
+  void compute_nu(const ocp::OcpQp& qp);
+  void refine(const ocp::OcpQp& qp, int refinement_passes);
   double condensed_residual(const ocp::OcpQp& qp);  // rhs_* += K z (in place), its norm
   void apply_hessian(const ocp::OcpQp& qp, int k, StateVector& hx, InputVector& hu) const;
   void recover_inequalities(const ocp::OcpQp& qp);
   /// Largest alpha <= cap keeping one stage's slacks and multipliers nonnegative.
   static double stage_max_step(const StageWork& S, double cap);
   double mu_after(double alpha) const;
+  double complementarity_after(double alpha) const;
   void store_corrector_terms();
   void take_step(double alpha);
   void write_solution(const ocp::OcpQp& qp, ocp::OcpSolution& solution) const;

@@ -344,7 +344,12 @@ TEST(Riccati, WarmStartFromShiftedSolution) {
   for (bool duals : {false, true}) {
     RiccatiOptions options;
     options.warm_start_duals = duals;
-    auto solver = make_riccati_solver(tight_settings(), options);
+    // At the test library's tolerance (1e-8) the answer is only fixed to about 1e-6 in u here
+    // (a weakly active row: a cold solve ends 6.5e-7 from a 1e-11 solve), so warm and cold are
+    // compared at 1e-10, where both are within 1e-8 of it.
+    SolverSettings settings = tight_settings();
+    settings.tolerance = 1e-10;
+    auto solver = make_riccati_solver(settings, options);
     ocp::OcpSolution sol, sol_cold, sol_warm;
     ASSERT_TRUE(solver->solve(qp, nullptr, sol).ok());
     // Next MPC step: start from the predicted x_1.
