@@ -1355,8 +1355,13 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
     // The affine step alone is enough when it already lands within the tolerance: the QP's
     // residuals are linear, so after a step alpha they are (1 - alpha) times the current ones,
     // and the complementarity products are evaluated exactly. The corrector is then skipped.
+    // Its fraction to the boundary is Ipopt's tau = max(tau_min, 1 - mu): the multipliers of
+    // inactive constraints reach 0 in exactly one affine step, so the boundary is about one full
+    // step away and tau_min = 0.995 would leave 0.5 % of every residual (here mu ~ 1e-6). The
+    // corrector keeps tau_min (the adaptive tau cost some hard QPs up to 15 more iterations).
     {
-      const double alpha = std::min(1.0, options_.fraction_to_boundary * max_step_);
+      const double tau = std::max(options_.fraction_to_boundary, 1.0 - n.mu);
+      const double alpha = std::min(1.0, tau * max_step_);
       const double rest = 1.0 - alpha, margin = 0.5 * tol;
       if (rest * n.primal <= margin * scale_primal_ && rest * n.stationarity <= margin * scale_iter_ &&
           complementarity_after(alpha) <= margin * scale_comp) {
