@@ -244,23 +244,22 @@ void rows_mul(const ocp::Stage& st, const StageWork& S, const StateVector& x,
 }
 
 /// gx += G'v and (gu non-null) gu += D'v over the nonzero columns of G and D.
-void rows_tmul_add(const ocp::Stage& st, const StageWork& S, const ocp::GeneralVector& v,
-                   StateVector& gx, InputVector* gu) {
-  (void)st;
+void rows_tmul_add(const StageWork& S, const ocp::GeneralVector& v, StateVector& gx,
+                   InputVector* gu) {
   for (int a = 0; a < S.n_g_cols; ++a) gx(S.g_cols[a]) += S.Gc.col(a).dot(v);
   if (gu == nullptr) return;
   for (int a = 0; a < S.n_d_cols; ++a) (*gu)(S.d_cols[a]) += S.Dc.col(a).dot(v);
 }
 
 /// M += G' diag(d_eff) G on the nonzero columns of G (lower triangle and diagonal only).
-void add_row_weights(const ocp::Stage& st, const StageWork& S, StateMatrix& M) {
+void add_row_weights(const StageWork& S, StateMatrix& M) {
   if (S.t.size() == 0) return;
   for (int b = 0; b < S.n_g_cols; ++b) {
     const int j = S.g_cols[b];
     for (int a = 0; a <= b; ++a) {
       const int i = S.g_cols[a];
       double v = 0.0;
-      for (Eigen::Index r = 0; r < S.t.size(); ++r) v += st.G(r, i) * S.d_eff(r) * st.G(r, j);
+      for (Eigen::Index r = 0; r < S.t.size(); ++r) v += S.Gc(r, a) * S.d_eff(r) * S.Gc(r, b);
       M(j, i) += v;
     }
   }
@@ -319,19 +318,17 @@ bool equality_basis(const ocp::EqualityMatrix& E, StageWork& S) {
 
 void SparseStateMatrix::assign(const StateMatrix& A) {
   int p = 0;
+  upper = true;
   for (int j = 0; j < kStates; ++j) {
     start[j] = p;
-    ext[j] = -1;
     for (int i = 0; i < kStates; ++i) {
       if (A(i, j) == 0.0) continue;
       row[p] = i;
       val[p++] = A(i, j);
-      ext[j] = i;
+      upper = upper && i <= j;
     }
   }
   start[kStates] = p;
-  upper = true;
-  for (int j = 0; j < kStates; ++j) upper = upper && ext[j] <= j;
 }
 
 void RiccatiIpm::load_data(const ocp::OcpQp& qp) {
@@ -616,7 +613,7 @@ RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
     if (ng > 0) {
       rows_mul(st, S, S.x, has_input ? &S.u : nullptr, S.r_g);
       S.r_g += S.t - S.s - st.g;
-      rows_tmul_add(st, S, S.lam, S.grad_x, has_input ? &S.grad_u : nullptr);
+      rows_tmul_add(S, S.lam, S.grad_x, has_input ? &S.grad_u : nullptr);
       S.r_w = S.soft_mask.cwiseProduct(st.soft - S.lam - S.lam_s);
       n.primal = std::max(n.primal, inf_norm(S.r_g));
       n.stationarity = std::max(n.stationarity, inf_norm(S.r_w));
@@ -705,15 +702,15 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
     S.Ht.diagonal() += set_bound_weight(S.ul) + set_bound_weight(S.uu);
     const bool cross = S.cross = ng > 0 && S.n_d_cols > 0;
     if (cross) {
-      S.DD = S.d_eff.asDiagonal() * st.D;
+      S.DD = S.d_eff.asDiagonal() * S.Dc;
       for (int a = 0; a < S.n_d_cols; ++a) {
         const int i = S.d_cols[a];
-        for (int b = 0; b < S.n_d_cols; ++b) S.Ht(i, S.d_cols[b]) += S.DD.col(i).dot(st.D.col(S.d_cols[b]));
+        for (int b = 0; b < S.n_d_cols; ++b) S.Ht(i, S.d_cols[b]) += S.DD.col(a).dot(S.Dc.col(b));
       }
       S.St.setZero();
       for (int a = 0; a < S.n_d_cols; ++a) {
         const int i = S.d_cols[a];
-        for (int b = 0; b < S.n_g_cols; ++b) S.St(i, S.g_cols[b]) = S.DD.col(i).dot(st.G.col(S.g_cols[b]));
+        for (int b = 0; b < S.n_g_cols; ++b) S.St(i, S.g_cols[b]) = S.DD.col(a).dot(S.Gc.col(b));
       }
     } else {
       S.St.setZero();
@@ -737,7 +734,7 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
     }
     S.Qt = st.Q;
     S.Qt.diagonal() += set_bound_weight(S.xl) + set_bound_weight(S.xu);
-    add_row_weights(st, S, S.Qt);
+    add_row_weights(S, S.Qt);
   }
 
   // Terminal stage: P_N = Q_N + barrier terms (+ 2 lam_T P + (lam_T / t_T) grad grad').
@@ -748,7 +745,7 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
     PN.diagonal() += set_bound_weight(SN.xl) + set_bound_weight(SN.xu);
     set_bound_weight(SN.ul);  // no inputs at k = N: zero weights
     set_bound_weight(SN.uu);
-    add_row_weights(st, SN, PN);
+    add_row_weights(SN, PN);
     if (terminal_.active) {
       PN += (2.0 * terminal_.lam) * qp.terminal.P;
       PN.noalias() += ((terminal_.lam / terminal_.t) * terminal_.grad) * terminal_.grad.transpose();
@@ -838,7 +835,6 @@ void RiccatiIpm::build_rhs(const ocp::OcpQp& qp, double sigma_mu) {
   // Right-hand sides of the condensed system: the stage gradients q_hat, r_hat (with the
   // barrier terms folded in) and the dynamics and equality residuals.
   for (int k = 0; k <= N_; ++k) {
-    const ocp::Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
     bound_beta(S.xl, sigma_mu);
     bound_beta(S.xu, sigma_mu);
@@ -865,7 +861,7 @@ void RiccatiIpm::build_rhs(const ocp::OcpQp& qp, double sigma_mu) {
       S.rhs_dyn = S.r_dyn;
       S.rhs_eq = S.r_eq;
     }
-    if (ng > 0) rows_tmul_add(st, S, S.beta_eff, S.rhs_x, k < N_ ? &S.rhs_u : nullptr);
+    if (ng > 0) rows_tmul_add(S, S.beta_eff, S.rhs_x, k < N_ ? &S.rhs_u : nullptr);
   }
   if (terminal_.active) {
     const double rc = terminal_.lam * terminal_.t + terminal_.corr - sigma_mu;
@@ -899,7 +895,7 @@ void RiccatiIpm::apply_hessian(const ocp::OcpQp& qp, int k, StateVector& hx,
     ocp::GeneralVector adz;
     rows_mul(st, S, S.dx, k < N_ ? &S.du : nullptr, adz);
     adz = adz.cwiseProduct(S.d_eff);
-    rows_tmul_add(st, S, adz, hx, k < N_ ? &hu : nullptr);
+    rows_tmul_add(S, adz, hx, k < N_ ? &hu : nullptr);
   }
   if (k == N_ && terminal_.active) {
     hx.noalias() += (2.0 * terminal_.lam) * (qp.terminal.P.lazyProduct(S.dx));

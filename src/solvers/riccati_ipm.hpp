@@ -27,13 +27,11 @@ using EqSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, ocp::k
                                ocp::kMaxEquality>;  ///< ne x ne
 
 /// The nonzeros of a kStates x kStates matrix column by column (found once per solve): the
-/// dynamics A of the MPC (a discretised double integrator chain) has 24 of 100. ext[j] is the
-/// last nonzero row of column j (-1: an empty column).
+/// dynamics A of the MPC (a discretised double integrator chain) has 24 of 100.
 struct SparseStateMatrix {
   int start[kStates + 1] = {};
   int row[kStates * kStates] = {};
   double val[kStates * kStates] = {};
-  int ext[kStates] = {};
   bool upper = false;  // no nonzero below the diagonal: U A is upper triangular for upper U
   void assign(const StateMatrix& A);
 };
@@ -98,7 +96,8 @@ struct StageWork {
   InputSquare Mww0;                // T'R~T with the fixed inputs' unit pivots (lower triangle)
   StateMatrix Qt;                  // Q~: Q + state barriers + G' d G (lower triangle)
   CrossMatrix St;                  // S~: D' d G
-  ocp::GeneralInputMatrix DD;      // diag(d_eff) D (only when D has a nonzero column)
+  // diag(d_eff) Dc (only when D has a nonzero column)
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, ocp::kMaxGeneral, kInputs> DD;
   InputVector lw, du_p;            // Lv^-1 g_w; the inputs fixed by the equality
   InputSquare T = InputSquare::Identity();  // [Zb Yb]: null(E) then range(E')
   int nz = kInputs;                         // columns of Zb (free inputs)
