@@ -197,16 +197,22 @@ struct BenchCliOptions {
 };
 
 int run_bench(const BenchCliOptions& o) {
-  // The horizons go through the scenario loader like any --set, so a bad N gets the usual
-  // located error (exit 2) before anything is timed.
-  std::vector<std::string> sets = o.common.sets;
+  // The scenario and the user's --set first; then each horizon goes through the scenario
+  // loader's checks like a --set of both stage horizons, so a bad N gets one error line (exit 2)
+  // before anything is timed, located at --horizons with the loader's expected range.
+  const std::vector<std::string>& sets = o.common.sets;
+  const auto loaded = quadmpc::app::load(o.common.scenario, sets);
   for (const int N : o.bench.horizons) {
     std::vector<std::string> probe = sets;
     probe.push_back("controller.stage1.horizon=" + std::to_string(N));
     probe.push_back("controller.stage2.horizon=" + std::to_string(N));
-    (void)quadmpc::app::load(o.common.scenario, probe);
+    try {
+      (void)quadmpc::app::load(o.common.scenario, probe);
+    } catch (const quadmpc::InputError& e) {
+      throw quadmpc::InputError("--horizons", 0, 0, "",
+                                "horizon " + std::to_string(N) + ": " + e.key_path() + ": " + e.message());
+    }
   }
-  const auto loaded = quadmpc::app::load(o.common.scenario, sets);
   std::function<void(const std::string&)> progress;
   if (!o.quiet) progress = [](const std::string& line) { std::cerr << "bench: " << line << "\n"; };
   const auto report = quadmpc::app::run_bench(loaded.scenario, o.bench, progress);
@@ -341,8 +347,9 @@ int main(int argc, char** argv) {
                "the whole scenario end to end with each backend. A benchmark: it prints figures and "
                "never fails on speed. Progress goes to stderr.");
   add_common(bench, bench_opts.common);
-  bench->add_option("--horizons", bench_opts.bench.horizons, "horizons N to record and time (default 10 30)")
-      ->check(CLI::PositiveNumber)
+  bench->add_option("--horizons", bench_opts.bench.horizons,
+                    "horizons N to record and time (default 10 30; the scenario's range of "
+                    "controller.stage1.horizon)")
       ->delimiter(',');
   bench->add_option("--qps", bench_opts.bench.qps, "recorded QPs per horizon (default 100)")
       ->check(CLI::PositiveNumber);

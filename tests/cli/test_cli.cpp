@@ -187,4 +187,10 @@ TEST(Cli, BenchPrintsFiguresForEveryBackendAndRejectsBadInput) {
     EXPECT_EQ(lines(b.err), 1) << bad << ": " << b.err;
     EXPECT_EQ(b.out, "") << bad;
   }
+  // A bad horizon is located at --horizons and names the loader's range.
+  const Result bh = run("bench --horizons 10,500");
+  EXPECT_EQ(bh.status, 2);
+  EXPECT_EQ(bh.err,
+            "--horizons:0:0: horizon 500: controller.stage1.horizon: out of range (expected 1 to 200 "
+            "steps, got 500)\n");
 }
