@@ -31,7 +31,10 @@ struct RiccatiOptions {
   /// Cold start from the unconstrained LQ optimum (costs one Riccati pass); otherwise from a
   /// rollout of the smallest admissible inputs.
   bool cold_start_lqr = true;
-  double fraction_to_boundary = 0.995;  ///< step = min(1, tau * max step to the boundary)
+  /// tau_min: a corrector step is min(1, tau_min * max step to the boundary); an affine step
+  /// taken without a corrector (it already lands within the tolerance) uses Ipopt's
+  /// tau = max(tau_min, 1 - mu).
+  double fraction_to_boundary = 0.995;
   double initial_slack = 1.0;           ///< cold start: constraint slacks floored at this
   double initial_mu = 1.0;              ///< cold start: multipliers = initial_mu / slack
   /// Warm start: slacks floored at warm_slack, multipliers warm_mu / slack (so a constraint the
