@@ -14,20 +14,24 @@ namespace {
 
 bool is_soft(double weight) { return weight > 0.0; }
 
-/// |v|_inf of a (possibly empty) vector expression.
+/// max(a, b) that keeps a NaN from either side (std::max drops a NaN in its second argument,
+/// which would let a NaN iterate pass the check).
+double worst(double a, double b) { return (b > a || std::isnan(b)) ? b : a; }
+
+/// |v|_inf of a (possibly empty) vector expression; NaN if an entry is NaN.
 template <typename Derived>
 double inf_norm(const Eigen::MatrixBase<Derived>& v) {
-  return v.size() == 0 ? 0.0 : v.template lpNorm<Eigen::Infinity>();
+  return v.size() == 0 ? 0.0 : v.cwiseAbs().template maxCoeff<Eigen::PropagateNaN>();
 }
 
 /// Records a violation v >= 0 of an inequality constraint into r.primal.
-void add_primal(KktResiduals& r, double violation) { r.primal = std::max(r.primal, violation); }
+void add_primal(KktResiduals& r, double violation) { r.primal = worst(r.primal, violation); }
 
 /// Dual feasibility and complementarity of one inequality "value <= 0" with multiplier mu.
 void add_inequality(KktResiduals& r, double mu, double value) {
-  r.dual = std::max(r.dual, std::max(0.0, -mu));
-  r.primal = std::max(r.primal, std::max(0.0, value));
-  r.complementarity = std::max(r.complementarity, std::abs(mu * value));
+  r.dual = worst(r.dual, worst(0.0, -mu));
+  r.primal = worst(r.primal, worst(0.0, value));
+  r.complementarity = worst(r.complementarity, std::abs(mu * value));
 }
 
 /// Lower/upper bound residuals of z in [lb, ub]; adds the multipliers' gradient to grad.
@@ -137,7 +141,7 @@ double objective(const OcpQp& qp, const OcpSolution& sol) {
 }
 
 double KktResiduals::max() const {
-  return std::max({stationarity, primal, dual, complementarity});
+  return worst(worst(stationarity, primal), worst(dual, complementarity));
 }
 
 KktResiduals kkt_residuals(const OcpQp& qp, const OcpSolution& sol) {
@@ -146,7 +150,7 @@ KktResiduals kkt_residuals(const OcpQp& qp, const OcpSolution& sol) {
   KktResiduals r;
 
   // Initial condition x_0 = x0.
-  r.primal = std::max(r.primal, inf_norm(sol.x[0] - qp.x0));
+  r.primal = worst(r.primal, inf_norm(sol.x[0] - qp.x0));
 
   for (int k = 0; k <= N; ++k) {
     const Stage& st = qp.stages[k];
@@ -173,7 +177,7 @@ KktResiduals kkt_residuals(const OcpQp& qp, const OcpSolution& sol) {
       StateVector dyn = st.b - sol.x[k + 1];
       dyn.noalias() += st.A.lazyProduct(x);
       dyn.noalias() += st.B.lazyProduct(u);
-      r.primal = std::max(r.primal, inf_norm(dyn));
+      r.primal = worst(r.primal, inf_norm(dyn));
       add_bounds<kInputs>(r, u, st.u_lb, st.u_ub, sol.mu_u_lb[k], sol.mu_u_ub[k], gu);
       // Input equalities E u = e.
       const int ne = st.num_equality();
@@ -181,7 +185,7 @@ KktResiduals kkt_residuals(const OcpQp& qp, const OcpSolution& sol) {
         gu.noalias() += st.E.transpose().lazyProduct(sol.nu[k]);
         EqualityVector eq = -st.e;
         eq.noalias() += st.E.lazyProduct(u);
-        r.primal = std::max(r.primal, inf_norm(eq));
+        r.primal = worst(r.primal, inf_norm(eq));
       }
     }
     if (k > 0) add_bounds<kStates>(r, x, st.x_lb, st.x_ub, sol.mu_x_lb[k], sol.mu_x_ub[k], gx);
@@ -196,8 +200,7 @@ KktResiduals kkt_residuals(const OcpQp& qp, const OcpSolution& sol) {
       if (!terminal) gu += mu * st.D.row(i).transpose();
       if (is_soft(st.soft(i))) {
         add_inequality(r, sol.mu_s[k](i), -sol.s[k](i));  // s >= 0
-        r.stationarity =
-            std::max(r.stationarity, std::abs(st.soft(i) - mu - sol.mu_s[k](i)));
+        r.stationarity = worst(r.stationarity, std::abs(st.soft(i) - mu - sol.mu_s[k](i)));
       } else {
         add_primal(r, std::abs(sol.s[k](i)));  // hard row: s = 0, mu_s unused
       }
@@ -212,7 +215,7 @@ KktResiduals kkt_residuals(const OcpQp& qp, const OcpSolution& sol) {
       gx += 2.0 * sol.mu_terminal * Pe;
     }
 
-    r.stationarity = std::max({r.stationarity, inf_norm(gx), inf_norm(gu)});
+    r.stationarity = worst(r.stationarity, worst(inf_norm(gx), inf_norm(gu)));
   }
   return r;
 }

@@ -471,6 +471,60 @@ TEST(KktResiduals, ActiveTerminalEllipsoid) {
   EXPECT_LT(ri.complementarity, kTol);
 }
 
+// ---------------------------------------------------------------- NaN in the solution
+
+/// Calls f(value) for every scalar of sol (the fields kkt_residuals reads).
+template <typename F>
+void for_each_entry(OcpSolution& sol, F&& f) {
+  const auto all = [&](auto& vs) {
+    for (auto& v : vs)
+      for (Eigen::Index i = 0; i < v.size(); ++i) f(v(i));
+  };
+  all(sol.x);
+  all(sol.u);
+  all(sol.s);
+  all(sol.pi);
+  all(sol.mu_x_lb);
+  all(sol.mu_x_ub);
+  all(sol.mu_u_lb);
+  all(sol.mu_u_ub);
+  all(sol.mu_g);
+  all(sol.mu_s);
+  all(sol.nu);
+  for (Eigen::Index i = 0; i < sol.lam0.size(); ++i) f(sol.lam0(i));
+  f(sol.mu_terminal);
+}
+
+TEST(KktResiduals, ANaNAnywhereInTheSolutionIsNotAKktPoint) {
+  // Every entry the check reads, one at a time: the largest residual must come out NaN (a NaN
+  // must never be dropped by a max and leave a residual that passes a tolerance).
+  RowCase c = make_row_case(0.6, 2.0, 2.0, 0.3);
+  Stage& st = c.qp.stages[1];  // finite bounds on both sides, so their multipliers are read
+  st.x_lb.setConstant(-1e3);
+  st.x_ub.setConstant(1e3);
+  st.u_lb.setConstant(-1e3);
+  st.u_ub.setConstant(1e3);
+  c.qp.terminal.active = true;
+  c.qp.terminal.P = StateMatrix::Identity();
+  c.qp.terminal.center = c.sol.x[3];
+  c.qp.terminal.level = 1.0;
+  ASSERT_LT(kkt_residuals(c.qp, c.sol).max(), 1e3);
+  int entries = 0, read = 0;
+  for_each_entry(c.sol, [&](double& v) {
+    const double saved = v;
+    v = std::nan("");
+    const KktResiduals r = kkt_residuals(c.qp, c.sol);
+    v = saved;
+    ++entries;
+    // Entries the check does not read (stage-0 state bound multipliers, the unused mu_s of a
+    // hard row, the multipliers of infinite bounds) may stay finite; every other one is NaN.
+    read += std::isnan(r.max());
+  });
+  // x: 4 x 10, u: 3 x 4, s: 2, pi: 3 x 10, lam0: 10, nu: 1, mu_g: 2, mu_s: 1 (the soft row),
+  // stage-1 bound multipliers 2 x 10 + 2 x 4, mu_terminal: 1.
+  EXPECT_EQ(read, 40 + 12 + 2 + 30 + 10 + 1 + 2 + 1 + 28 + 1) << "of " << entries << " entries";
+}
+
 // ---------------------------------------------------------------- validate
 
 TEST(Validate, AcceptsWellFormedProblem) {

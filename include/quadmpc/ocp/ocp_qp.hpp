@@ -121,6 +121,8 @@ struct KktResiduals {
   double max() const;
 };
 
+/// The residuals of sol as a KKT point of qp. A NaN in any entry the check reads makes the
+/// residual it enters (and max()) NaN, so a NaN iterate never passes a tolerance.
 KktResiduals kkt_residuals(const OcpQp& qp, const OcpSolution& sol);
 
 /// Checks the sizes and finiteness of qp; returns an empty string when it is well formed,
