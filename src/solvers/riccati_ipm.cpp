@@ -1160,6 +1160,38 @@ double RiccatiIpm::mu_after(double alpha) const {
   return num_inequalities_ > 0 ? sum / num_inequalities_ : 0.0;
 }
 
+RiccatiIpm::Norms RiccatiIpm::multiplier_scales() const {
+  Norms n;
+  double lam_sum = 0.0;
+  const auto add = [&](const auto& lam) {
+    if (lam.size() == 0) return;
+    lam_sum += lam.sum();
+    n.lam_max = std::max(n.lam_max, lam.maxCoeff());
+  };
+  for (int k = 0; k <= N_; ++k) {
+    const StageWork& S = stages_[k];
+    if (k >= 1) {
+      add(S.xl.lam);
+      add(S.xu.lam);
+    }
+    if (k < N_) {
+      add(S.ul.lam);
+      add(S.uu.lam);
+      n.multiplier_max = std::max(n.multiplier_max, inf_norm(S.pi));
+      if (S.nu.size() > 0) n.multiplier_max = std::max(n.multiplier_max, inf_norm(S.nu));
+    }
+    add(S.lam);
+    add(S.lam_s);
+  }
+  if (terminal_.active) {
+    lam_sum += terminal_.lam;
+    n.lam_max = std::max(n.lam_max, terminal_.lam);
+  }
+  n.lam_mean = num_inequalities_ > 0 ? lam_sum / num_inequalities_ : 0.0;
+  n.multiplier_max = std::max(n.multiplier_max, n.lam_max);
+  return n;
+}
+
 void RiccatiIpm::store_corrector_terms() {
   for (int k = 0; k <= N_; ++k) {
     StageWork& S = stages_[k];
@@ -1246,10 +1278,12 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
                               ocp::OcpSolution& solution) {
   const auto t_start = std::chrono::steady_clock::now();
   SolveResult result;
-  const auto finish = [&](SolveStatus status, const char* detail) {
+  // known: the KKT residuals of `solution` when they have just been computed.
+  const auto finish = [&](SolveStatus status, const char* detail,
+                          const ocp::KktResiduals* known = nullptr) {
     result.status = status;
     result.detail = detail;
-    result.residuals = ocp::kkt_residuals(qp, solution);
+    result.residuals = known != nullptr ? *known : ocp::kkt_residuals(qp, solution);
     result.objective = ocp::objective(qp, solution);
     result.solve_time_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start)
@@ -1363,6 +1397,23 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
           complementarity_after(alpha) <= margin * scale_comp) {
         compute_nu(qp);
         take_step(alpha);
+        // The convergence test of the new iterate is the backend-independent KKT check of the
+        // written solution (which the result reports anyway), with the tolerances scaled by
+        // the new iterate's multipliers as in the test above: one residual pass instead of
+        // two. NaN fails it (kkt_residuals keeps NaN). When it fails (rounding beyond the
+        // prediction), the next iteration's own residuals decide; `solution` now holds this
+        // iterate, so it becomes the best one the loop compares against.
+        write_solution(qp, solution);
+        const ocp::KktResiduals kkt = ocp::kkt_residuals(qp, solution);
+        const Norms m = multiplier_scales();
+        scale_iter_ = std::max(scale_dual_, m.multiplier_max);
+        const double scale_comp_new = std::max(scale_dual_, m.lam_mean);
+        if (kkt.stationarity <= tol * scale_iter_ && kkt.dual <= tol * scale_iter_ &&
+            kkt.primal <= tol * scale_primal_ && kkt.complementarity <= tol * scale_comp_new) {
+          result.iterations = it + 1;
+          return finish(SolveStatus::kSolved, "converged", &kkt);
+        }
+        best_merit = std::numeric_limits<double>::infinity();
         continue;
       }
     }

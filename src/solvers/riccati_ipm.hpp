@@ -174,6 +174,9 @@ class RiccatiIpm {
   static double stage_max_step(const StageWork& S, double cap);
   double mu_after(double alpha) const;
   double complementarity_after(double alpha) const;
+  /// The multiplier scales of the current iterate, as compute_residuals gives them:
+  /// multiplier_max (every multiplier, pi and nu included) and lam_mean.
+  Norms multiplier_scales() const;
   void store_corrector_terms();
   void take_step(double alpha);
   void write_solution(const ocp::OcpQp& qp, ocp::OcpSolution& solution) const;
