@@ -220,7 +220,7 @@ KktResiduals kkt_residuals(const OcpQp& qp, const OcpSolution& sol) {
   return r;
 }
 
-std::string validate(const OcpQp& qp) {
+std::string validate(const OcpQp& qp, std::span<const std::uint8_t> checked) {
   // The stream is made only when a check fails (constructing one costs more than the checks).
   std::optional<std::ostringstream> stream;
   const auto err = [&]() -> std::ostringstream& {
@@ -245,6 +245,9 @@ std::string validate(const OcpQp& qp) {
       err() << "stages[" << k << "]." << what;
       return err().str();
     };
+    const std::uint8_t known = static_cast<std::size_t>(k) < checked.size() ? checked[k] : 0;
+    const bool weights_known = (known & kCheckedWeights) != 0;
+    const bool dynamics_known = (known & kCheckedDynamics) != 0;
     const int ng = st.num_general();
     if (st.G.rows() != ng || st.soft.size() != ng || (!terminal && st.D.rows() != ng)) {
       std::ostringstream what;
@@ -252,8 +255,8 @@ std::string validate(const OcpQp& qp) {
            << ", g " << ng << ", soft " << st.soft.size() << ")";
       return fail(what.str());
     }
-    if (!all_finite(st.Q) || !all_finite(st.q)) return fail("Q, q: not finite");
-    if (!is_symmetric(st.Q)) return fail("Q: not symmetric");
+    if (!(weights_known || all_finite(st.Q)) || !all_finite(st.q)) return fail("Q, q: not finite");
+    if (!weights_known && !is_symmetric(st.Q)) return fail("Q: not symmetric");
     if (!all_finite(st.G) || !all_finite(st.g)) return fail("G, g: not finite");
     if (!all_finite(st.soft) || (ng > 0 && (st.soft.array() < 0.0).any()))
       return fail("soft: expected finite weights >= 0");
@@ -262,10 +265,10 @@ std::string validate(const OcpQp& qp) {
     if (k > 0 && ((st.x_lb.array() == kInf).any() || (st.x_ub.array() == -kInf).any()))
       return fail("x_lb, x_ub: a lower bound of +inf or an upper bound of -inf");
     if (terminal) continue;
-    if (!all_finite(st.A) || !all_finite(st.B) || !all_finite(st.b))
+    if (!(dynamics_known || (all_finite(st.A) && all_finite(st.B))) || !all_finite(st.b))
       return fail("A, B, b: not finite");
-    if (!all_finite(st.R) || !all_finite(st.r)) return fail("R, r: not finite");
-    if (!is_symmetric(st.R)) return fail("R: not symmetric");
+    if (!(weights_known || all_finite(st.R)) || !all_finite(st.r)) return fail("R, r: not finite");
+    if (!weights_known && !is_symmetric(st.R)) return fail("R: not symmetric");
     if (!all_finite(st.D)) return fail("D: not finite");
     if (!(st.u_lb.array() <= st.u_ub.array()).all())
       return fail("u_lb, u_ub: expected u_lb <= u_ub (and no NaN)");
@@ -276,7 +279,7 @@ std::string validate(const OcpQp& qp) {
       what << "E, e: row counts differ (E " << st.E.rows() << ", e " << st.num_equality() << ")";
       return fail(what.str());
     }
-    if (!all_finite(st.E) || !all_finite(st.e)) return fail("E, e: not finite");
+    if (!(dynamics_known || all_finite(st.E)) || !all_finite(st.e)) return fail("E, e: not finite");
   }
 
   const TerminalSet& ts = qp.terminal;

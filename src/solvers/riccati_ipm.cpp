@@ -331,6 +331,28 @@ void SparseStateMatrix::assign(const StateMatrix& A) {
   start[kStates] = p;
 }
 
+void RiccatiIpm::compare_cached(const ocp::OcpQp& qp) {
+  checked_.clear();
+  if (qp.horizon < 1 || static_cast<int>(qp.stages.size()) < qp.horizon + 1) return;
+  const int N = qp.horizon;
+  checked_.resize(static_cast<std::size_t>(N + 1));  // capacity: largest N + 1 seen
+  const auto same = [](const auto& a, const auto& b) {
+    return a.rows() == b.rows() && a.cols() == b.cols() &&
+           std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+  };
+  for (int k = 0; k <= N && k < static_cast<int>(stages_.size()); ++k) {
+    const ocp::Stage& st = qp.stages[k];
+    const StageWork& S = stages_[k];
+    std::uint8_t c = 0;
+    if (S.weights_valid && same(st.Q, S.Q_seen) && same(st.R, S.R_seen)) c |= ocp::kCheckedWeights;
+    if (k < N && S.structure_valid && same(st.A, S.A_seen) && same(st.B, S.B_seen) &&
+        same(st.E, S.E_seen)) {
+      c |= ocp::kCheckedDynamics;
+    }
+    checked_[k] = c;
+  }
+}
+
 void RiccatiIpm::load_data(const ocp::OcpQp& qp) {
   N_ = qp.horizon;
   if (static_cast<int>(stages_.size()) < N_ + 1) stages_.resize(N_ + 1);
@@ -359,11 +381,7 @@ void RiccatiIpm::load_data(const ocp::OcpQp& qp) {
       S.t(i) = S.lam(i) = S.s(i) = S.lam_s(i) = S.corr(i) = S.corr_s(i) = 0.0;
     }
     const int ne = has_input ? st.num_equality() : 0;
-    const auto same = [](const auto& a, const auto& b) {
-      return a.rows() == b.rows() && a.cols() == b.cols() &&
-             std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
-    };
-    if (!(S.weights_valid && same(st.Q, S.Q_seen) && same(st.R, S.R_seen))) {
+    if (!(checked_[k] & ocp::kCheckedWeights)) {
       S.Q_seen = st.Q;
       S.R_seen = st.R;
       S.q_diag = StateMatrix(st.Q.diagonal().asDiagonal()) == st.Q;
@@ -371,8 +389,7 @@ void RiccatiIpm::load_data(const ocp::OcpQp& qp) {
       S.weights_valid = true;
     }
     if (has_input) {
-      if (!(S.structure_valid && same(st.A, S.A_seen) && same(st.B, S.B_seen) &&
-            same(st.E, S.E_seen))) {
+      if (!(checked_[k] & ocp::kCheckedDynamics)) {
         S.T.setIdentity();
         S.nz = kInputs;
         S.structure_eq_ok = ne == 0 || equality_basis(st.E, S);
@@ -1291,7 +1308,10 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
     return result;
   };
 
-  const std::string problem = ocp::validate(qp);
+  // Stages whose Q, R (A, B, E) are bitwise the cached ones were validated with them: validate
+  // skips their finiteness and symmetry checks and load_data their analysis.
+  compare_cached(qp);
+  const std::string problem = ocp::validate(qp, checked_);
   if (!problem.empty()) {
     result.status = SolveStatus::kInvalidProblem;
     result.detail = problem;

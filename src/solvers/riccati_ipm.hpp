@@ -153,7 +153,10 @@ class RiccatiIpm {
                                    double& comp_sum, double& lam_sum);
 
   bool warm_start_matches(const ocp::OcpQp& qp, const ocp::OcpSolution& ws) const;
-  void load_data(const ocp::OcpQp& qp);
+  /// checked_[k]: ocp::kChecked* flags of the parts of stage k that are bitwise the cached
+  /// ones (Q_seen, R_seen; A_seen, B_seen, E_seen), which passed validate in an earlier solve.
+  void compare_cached(const ocp::OcpQp& qp);
+  void load_data(const ocp::OcpQp& qp);  // after validate passed (checked_ set)
   /// allow_lqr: a cold start may use the unconstrained LQ optimum (needs a factorisation).
   void initialize(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start, bool allow_lqr);
   Norms compute_residuals(const ocp::OcpQp& qp);
@@ -189,6 +192,7 @@ class RiccatiIpm {
   double scale_dual_ = 1.0, scale_primal_ = 1.0;  // cost gradients; data of the constraints
   double scale_iter_ = 1.0;  // scale_dual_ and the current multipliers
   std::vector<StageWork> stages_;  // capacity: largest N + 1 seen
+  std::vector<std::uint8_t> checked_;  // of compare_cached, one per stage
   TerminalWork terminal_;
   double max_step_ = 0.0;  // of the last recover_inequalities: the step to the boundary
 };

@@ -587,6 +587,41 @@ TEST(Validate, RejectsEachIllFormedField) {
   }, "terminal.P");
 }
 
+TEST(Validate, CheckedPartsAreTrustedAndEverythingElseIsStillChecked) {
+  // checked[k] flags parts a caller validated before (bitwise the same data): their
+  // finiteness and symmetry checks are skipped, every other check still runs.
+  const OcpQp good = make_random_qp(4, 12);
+  const double nan = std::nan("");
+  std::vector<std::uint8_t> checked(5, kCheckedWeights | kCheckedDynamics);
+  OcpQp qp = good;
+  qp.stages[1].A(0, 0) = nan;
+  qp.stages[1].B(0, 0) = nan;
+  qp.stages[1].E(0, 0) = nan;
+  qp.stages[2].Q(0, 1) += 1.0;
+  qp.stages[2].R(0, 0) = nan;
+  EXPECT_EQ(validate(qp, checked), "");
+  checked[1] = kCheckedWeights;  // A, B, E of stage 1 not trusted
+  EXPECT_EQ(validate(qp, checked), "stages[1].A, B, b: not finite");
+  checked[1] = kCheckedDynamics;
+  checked[2] = kCheckedDynamics;  // Q, R of stage 2 not trusted
+  EXPECT_EQ(validate(qp, checked), "stages[2].Q: not symmetric");
+  EXPECT_NE(validate(qp), "");  // without flags: everything checked
+  // Not covered by the flags: the vectors, bounds and row counts.
+  std::vector<std::uint8_t> all(5, kCheckedWeights | kCheckedDynamics);
+  OcpQp vec = good;
+  vec.stages[3].b(2) = nan;
+  EXPECT_EQ(validate(vec, all), "stages[3].A, B, b: not finite");
+  vec = good;
+  vec.stages[3].q(2) = nan;
+  EXPECT_EQ(validate(vec, all), "stages[3].Q, q: not finite");
+  vec = good;
+  vec.stages[1].e(0) = nan;
+  EXPECT_EQ(validate(vec, all), "stages[1].E, e: not finite");
+  vec = good;
+  vec.stages[1].E.resize(2, kInputs);
+  EXPECT_NE(validate(vec, all).find("row counts differ"), std::string::npos);
+}
+
 TEST(Validate, IgnoresUnusedTerminalParts) {
   OcpQp qp = make_random_qp(3, 12);
   // Stage N's dynamics, inputs and equalities are unused; so is an inactive terminal set.

@@ -3,6 +3,8 @@
 // every constraint kind, seeded random QPs, warm start, iteration limit and bad input.
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -423,6 +425,42 @@ TEST(Riccati, GarbageIsAnInvalidProblemNotACrash) {
   EXPECT_FALSE(r.detail.empty());
   // The solver is still usable afterwards.
   EXPECT_TRUE(solver->solve(good, nullptr, sol).ok());
+}
+
+TEST(Riccati, DataEqualToTheCachedPartsIsStillValidatedWhenItChanges) {
+  // The solver skips re-checking Q, R, A, B, E that are bitwise those of its last solve: any
+  // change to them (here after a successful solve filled that cache) must be checked in full,
+  // with the message a fresh validation gives.
+  auto solver = make_riccati_solver(tight_settings());
+  ocp::OcpQp good = riccati_test::hover_problem({});
+  for (int k = 0; k < good.horizon; ++k) {  // the yaw-torque equality: E is cached too
+    good.stages[k].resize_equality(1);
+    good.stages[k].E << 1, -1, 1, -1;
+    good.stages[k].e << 0.0;
+  }
+  ocp::OcpSolution sol;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<std::function<void(ocp::OcpQp&)>> breaks = {
+      [&](ocp::OcpQp& qp) { qp.stages[2].A(1, 4) = nan; },
+      [&](ocp::OcpQp& qp) { qp.stages[2].B(5, 0) = inf; },
+      [&](ocp::OcpQp& qp) { qp.stages[2].E(0, 1) = nan; },
+      [&](ocp::OcpQp& qp) { qp.stages[4].Q(3, 3) = nan; },
+      [&](ocp::OcpQp& qp) { qp.stages[4].Q(0, 1) += 1.0; },
+      [&](ocp::OcpQp& qp) { qp.stages[good.horizon].Q(2, 7) -= 1.0; },
+      [&](ocp::OcpQp& qp) { qp.stages[1].R(2, 2) = -inf; },
+      [&](ocp::OcpQp& qp) { qp.stages[1].R(3, 0) = 0.5; },
+  };
+  for (std::size_t i = 0; i < breaks.size(); ++i) {
+    ASSERT_TRUE(solver->solve(good, nullptr, sol).ok()) << i;
+    ocp::OcpQp bad = good;
+    breaks[i](bad);
+    const std::string expected = ocp::validate(bad);
+    ASSERT_FALSE(expected.empty()) << i;
+    const SolveResult r = solver->solve(bad, nullptr, sol);
+    EXPECT_EQ(r.status, SolveStatus::kInvalidProblem) << i;
+    EXPECT_EQ(r.detail, expected) << i;
+  }
 }
 
 TEST(Riccati, IndefiniteDataIsANumericalError) {

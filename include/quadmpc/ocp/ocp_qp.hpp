@@ -15,7 +15,9 @@
 // A row i of the general constraints is soft when soft_k(i) > 0: its slack s_k(i) >= 0 is
 // penalised by the exact L1 weight w = soft_k(i). Bounds of +-infinity mean "no bound".
 // All storage is fixed-capacity (no heap allocation when the sizes change between steps).
+#include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -125,8 +127,15 @@ struct KktResiduals {
 /// residual it enters (and max()) NaN, so a NaN iterate never passes a tolerance.
 KktResiduals kkt_residuals(const OcpQp& qp, const OcpSolution& sol);
 
+/// Parts of a stage a caller has already validated (bit flags of `checked` in validate).
+inline constexpr std::uint8_t kCheckedWeights = 1;   ///< Q and R: finite and symmetric
+inline constexpr std::uint8_t kCheckedDynamics = 2;  ///< A, B and E: finite
+
 /// Checks the sizes and finiteness of qp; returns an empty string when it is well formed,
-/// otherwise what is wrong (used by the solvers before they touch the data).
-std::string validate(const OcpQp& qp);
+/// otherwise what is wrong (used by the solvers before they touch the data). checked (empty,
+/// or one entry per stage): flags of the parts of stage k that are bitwise those of a problem
+/// that passed validate before, whose finiteness and symmetry checks are skipped (a solver
+/// that caches them compares them anyway; the size checks always run).
+std::string validate(const OcpQp& qp, std::span<const std::uint8_t> checked = {});
 
 }  // namespace quadmpc::ocp
