@@ -53,9 +53,11 @@ TEST(ClosedLoop, PaperForestWithWindAndNoise) {
   ASSERT_TRUE(s.disturbance_converged_time.has_value());
   EXPECT_LE(*s.disturbance_converged_time, 5.0);  // within 10 % of the wind from then on
   // Check that from the log, independently of the summary's bookkeeping.
-  for (const auto& row : r.log)
-    if (row.t >= *s.disturbance_converged_time)
+  for (const auto& row : r.log) {
+    if (row.t >= *s.disturbance_converged_time) {
       EXPECT_LE((row.d_hat - row.d_true).norm(), 0.1 * row.d_true.norm()) << row.t;
+    }
+  }
 }
 
 TEST(ClosedLoop, ConstantWindIsRejectedWithoutOffset) {
@@ -143,6 +145,8 @@ TEST(ClosedLoop, InjectedSolverFaultsAreCaughtAndTheDroneStillAvoidsTheObstacles
       ASSERT_TRUE(row.F.allFinite()) << mode << " t=" << row.t;
       ASSERT_GE(row.F.minCoeff(), 0.0);
     }
-    if (whole) EXPECT_TRUE(s.reached_goal);
+    if (whole) {
+      EXPECT_TRUE(s.reached_goal);
+    }
   }
 }
