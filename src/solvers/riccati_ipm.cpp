@@ -1295,9 +1295,18 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
                               ocp::OcpSolution& solution) {
   const auto t_start = std::chrono::steady_clock::now();
   SolveResult result;
+  // The best iterate so far is written to `solution` only when the loop is about to leave it
+  // (or returns): pending_best says the current iterate is the best and not yet written. A
+  // one-step solve then writes its answer once.
+  bool pending_best = false;
+  const auto flush_best = [&] {
+    if (pending_best) write_solution(qp, solution);
+    pending_best = false;
+  };
   // known: the KKT residuals of `solution` when they have just been computed.
   const auto finish = [&](SolveStatus status, const char* detail,
                           const ocp::KktResiduals* known = nullptr) {
+    flush_best();
     result.status = status;
     result.detail = detail;
     result.residuals = known != nullptr ? *known : ocp::kkt_residuals(qp, solution);
@@ -1384,7 +1393,7 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
     if (merit < best_merit) {
       best_merit = merit;
       best_iteration = it;
-      write_solution(qp, solution);
+      pending_best = true;
     }
     if (it >= settings_.max_iterations) {
       return finish(SolveStatus::kIterationLimit, "max iterations");
@@ -1397,6 +1406,7 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
     }
     if (num_inequalities_ == 0) {
       solve_newton(qp, 0.0, kRefinementPasses);
+      flush_best();
       take_step(1.0);
       continue;
     }
@@ -1415,6 +1425,8 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
       const double rest = 1.0 - alpha, margin = 0.5 * tol;
       if (rest * n.primal <= margin * scale_primal_ && rest * n.stationarity <= margin * scale_iter_ &&
           complementarity_after(alpha) <= margin * scale_comp) {
+        // This iterate is not written: the new one replaces it as the reference below.
+        pending_best = false;
         compute_nu(qp);
         take_step(alpha);
         // The convergence test of the new iterate is the backend-independent KKT check of the
@@ -1447,6 +1459,7 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
     store_corrector_terms();
     solve_newton(qp, sigma_mu, kRefinementPasses);
     const double alpha = std::min(1.0, options_.fraction_to_boundary * max_step_);
+    flush_best();
     take_step(alpha);
     // No progress for several iterations: blocked by constraints that cannot hold.
     stalled = alpha < 1e-10 ? stalled + 1 : 0;
