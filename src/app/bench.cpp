@@ -87,6 +87,7 @@ EndToEnd end_to_end(const Scenario& base, SolverKind kind, int repeats) {
   s.controller.solver = kind;
   EndToEnd e;
   e.backend = backend_name(kind);
+  e.runs = repeats;
   std::vector<double> wall, loop;
   for (int i = 0; i < repeats; ++i) {
     const auto a = Clock::now();
@@ -221,7 +222,7 @@ BenchReport run_bench(const Scenario& s, const BenchOptions& o,
     report.horizons.push_back(h);
   }
   say("whole scenario end to end with each backend");
-  report.end_to_end.push_back(end_to_end(s, SolverKind::kIpopt, o.end_to_end_repeats));
+  report.end_to_end.push_back(end_to_end(s, SolverKind::kIpopt, o.ipopt_end_to_end_repeats));
   report.end_to_end.push_back(end_to_end(s, SolverKind::kRiccati, o.end_to_end_repeats));
   return report;
 }
@@ -252,8 +253,8 @@ std::string bench_text(const BenchReport& r) {
   }
   out += "whole scenario (controller design + closed loop, median of runs):\n";
   for (const auto& e : r.end_to_end) {
-    out += "  " + e.backend + ": " + fmt("%.4f", e.wall_s) +
-           " s (loop " + fmt("%.4f", e.loop_s) + " s), " + std::to_string(e.steps) + " steps, goal " +
+    out += "  " + e.backend + ": " + fmt("%.4f", e.wall_s) + " s (loop " + fmt("%.4f", e.loop_s) +
+           " s; median of " + std::to_string(e.runs) + " runs), " + std::to_string(e.steps) + " steps, goal " +
            (e.reached_goal ? "yes" : "no") + ", collisions " + std::to_string(e.collisions) +
            ", final error " + fmt("%.2e", e.final_position_error) + " m\n";
   }
@@ -290,6 +291,7 @@ nlohmann::json bench_json(const BenchReport& r) {
   j["end_to_end"] = nlohmann::json::array();
   for (const auto& e : r.end_to_end) {
     j["end_to_end"].push_back({{"backend", e.backend},
+                               {"runs", e.runs},
                                {"wall_s", e.wall_s},
                                {"loop_s", e.loop_s},
                                {"steps", e.steps},

@@ -360,7 +360,10 @@ int main(int argc, char** argv) {
                     "timed solves per QP for Ipopt, median kept (default 3)")
       ->check(CLI::PositiveNumber);
   bench->add_option("--runs", bench_opts.bench.end_to_end_repeats,
-                    "whole-scenario runs per backend, median kept (default 3)")
+                    "whole-scenario runs with riccati, median kept (default 15)")
+      ->check(CLI::PositiveNumber);
+  bench->add_option("--ipopt-runs", bench_opts.bench.ipopt_end_to_end_repeats,
+                    "whole-scenario runs with Ipopt, median kept (default 3)")
       ->check(CLI::PositiveNumber);
   bench->add_flag("--json", bench_opts.json, "one JSON object on stdout");
   bench->add_flag("--quiet", bench_opts.quiet, "no progress lines on stderr");

@@ -151,7 +151,7 @@ TEST(Cli, RunWritesTheThreeFilesAndTheResolvedScenarioReproducesIt) {
 TEST(Cli, BenchPrintsFiguresForEveryBackendAndRejectsBadInput) {
   // A small bench (5 QPs at N = 5, one repeat, a 3 s flight): the figures are there and sane;
   // whether one backend is faster is not a pass/fail question.
-  const Result r = run("bench --set duration=3 --horizons 5 --qps 5 --repeats 1 --ipopt-repeats 1 --runs 1 "
+  const Result r = run("bench --set duration=3 --horizons 5 --qps 5 --repeats 1 --ipopt-repeats 1 --runs 1 --ipopt-runs 1 "
                        "--json --quiet");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");
@@ -173,7 +173,7 @@ TEST(Cli, BenchPrintsFiguresForEveryBackendAndRejectsBadInput) {
   EXPECT_EQ(j["end_to_end"][1]["backend"], "riccati");
   EXPECT_EQ(j["end_to_end"][1]["steps"], 30);
   // The text form names every figure the issue asks for.
-  const Result t = run("bench --set duration=2 --horizons 5 --qps 2 --repeats 1 --ipopt-repeats 1 --runs 1");
+  const Result t = run("bench --set duration=2 --horizons 5 --qps 2 --repeats 1 --ipopt-repeats 1 --runs 1 --ipopt-runs 1");
   ASSERT_EQ(t.status, 0) << t.err;
   for (const char* s : {"median", "p95", "ipopt", "riccati", "floor", "ratio ipopt/riccati", "riccati/floor",
                         "whole scenario"})

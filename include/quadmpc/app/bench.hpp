@@ -19,7 +19,10 @@ struct BenchOptions {
   int qps = 100;                      ///< recorded QPs per horizon (evenly spread over the run)
   int repeats = 20;                   ///< timed solves per QP, riccati and floor (median kept)
   int ipopt_repeats = 3;              ///< timed solves per QP, Ipopt (median kept)
-  int end_to_end_repeats = 3;         ///< whole-scenario runs per backend (median kept)
+  /// Whole-scenario runs (median kept), riccati and Ipopt: a riccati run takes tens of
+  /// milliseconds, where a pause of the machine moves one of three runs far from the others.
+  int end_to_end_repeats = 15;
+  int ipopt_end_to_end_repeats = 3;
 };
 
 struct TimingStats {
@@ -38,7 +41,8 @@ struct HorizonBench {
 
 struct EndToEnd {
   std::string backend;
-  double wall_s = 0.0;      ///< median over the repeats: controller design + closed loop [s]
+  int runs = 0;             ///< whole-scenario runs timed
+  double wall_s = 0.0;      ///< median over the runs: controller design + closed loop [s]
   double loop_s = 0.0;      ///< median closed loop only (summary wall_time_s) [s]
   int steps = 0;
   bool reached_goal = false;
