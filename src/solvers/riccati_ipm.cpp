@@ -129,23 +129,24 @@ void bound_step_take(BoundBlock<n>& blk, double alpha) {
 /// symmetric PSD matrix. The first `strict` pivots must be positive (the inputs: R~ + B'PB is
 /// positive definite); a later pivot at or below 1e-14 times its diagonal entry is a direction
 /// of zero curvature (a cost-to-go that is flat there) and gets a zero column. False on a
-/// non-positive strict pivot or a NaN.
+/// non-positive strict pivot or a NaN. Only the leading m x m block is factorised: the rest must
+/// already be its own factor (the fixed inputs' unit pivots without coupling).
 template <int n>
-bool psd_cholesky(Eigen::Matrix<double, n, n>& A, int strict) {
-  for (int j = 0; j < n; ++j) {
+bool psd_cholesky(Eigen::Matrix<double, n, n>& A, int strict, int m = n) {
+  for (int j = 0; j < m; ++j) {
     const double a_jj = A(j, j);
     double d = a_jj;
     for (int l = 0; l < j; ++l) d -= A(j, l) * A(j, l);
     if (!(d > 1e-14 * std::abs(a_jj))) {
       if (j < strict || std::isnan(d)) return false;
-      for (int i = j; i < n; ++i) A(i, j) = 0.0;
+      for (int i = j; i < m; ++i) A(i, j) = 0.0;
       continue;
     }
     // 1 / sqrt(d) = sqrt(d) / d: the square root and the division run side by side.
     const double ljj = std::sqrt(d);
     const double inv = ljj * (1.0 / d);
     A(j, j) = ljj;
-    for (int i = j + 1; i < n; ++i) {
+    for (int i = j + 1; i < m; ++i) {
       double v = A(i, j);
       for (int l = 0; l < j; ++l) v -= A(i, l) * A(j, l);
       A(i, j) = v * inv;
@@ -787,19 +788,20 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
       for (int i = j; i < nz; ++i) Mww(i, j) += Yw.col(i).dot(Yw.col(j));
     }
     if (!Mww.allFinite()) return false;
+    // The fixed inputs (nz..) are unit pivots without coupling: already their own factor.
     S.Lv = Mww;
-    if (!psd_cholesky<kInputs>(S.Lv, kInputs)) {
+    if (!psd_cholesky<kInputs>(S.Lv, kInputs, nz)) {
       // Rounding can cost a positive definite input block (condition 1e16 near convergence) its
       // last pivot: retry once with a relative shift; an indefinite R still fails.
       S.Lv = Mww;
       S.Lv.diagonal().array() += 1e-12 * Mww.diagonal().cwiseAbs().maxCoeff();
       if (!psd_cholesky<kInputs>(S.Lv, kInputs)) return false;
     }
-    // Lvi = Lv^-1 (lower triangular, column by column).
+    // Lvi = Lv^-1 (lower triangular, column by column; the fixed inputs' block is the identity).
     S.Lvi.setZero();
     for (int j = 0; j < kInputs; ++j) S.Lvi(j, j) = 1.0 / S.Lv(j, j);  // independent divisions
-    for (int j = 0; j < kInputs; ++j) {
-      for (int i = j + 1; i < kInputs; ++i) {
+    for (int j = 0; j < nz; ++j) {
+      for (int i = j + 1; i < nz; ++i) {
         double v = 0.0;
         for (int l = j; l < i; ++l) v += S.Lv(i, l) * S.Lvi(l, j);
         S.Lvi(i, j) = -v * S.Lvi(i, i);
@@ -832,7 +834,7 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
     }
     S.Lxv.noalias() = Mxw.lazyProduct(S.Lvi.transpose());
     // The Schur complement P_k = Q~ + Yx'Yx - Lxv Lxv' (upper triangle), then P_k = U_k'U_k.
-    StateMatrix Mxx = S.Qt;
+    StateMatrix& Mxx = S.Qt;  // Q~ is not read again: the Schur complement is formed in place
     lower_rank_update(S.Lxv, nz, Mxx, StateIndices{});
     if (A.upper) {
       upper_gram(Yx, Mxx, StateIndices{});
