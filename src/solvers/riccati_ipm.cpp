@@ -108,13 +108,6 @@ double bound_step(const BoundBlock<n>& blk, double cap) {
 }
 
 template <int n>
-double bound_mu_sum(const BoundBlock<n>& blk, double alpha) {
-  return blk.mask
-      .cwiseProduct((blk.t + alpha * blk.dt).cwiseProduct(blk.lam + alpha * blk.dlam))
-      .sum();
-}
-
-template <int n>
 void bound_store_corrector(BoundBlock<n>& blk) {
   blk.corr = blk.dt.cwiseProduct(blk.dlam);
 }
@@ -1138,77 +1131,52 @@ double RiccatiIpm::stage_max_step(const StageWork& S, double alpha) {
   return step_to_boundary(S.lam_s, S.dlam_s, alpha);
 }
 
+/// One bound block's share of preview_step: the products (t + alpha dt)(lam + alpha dlam) summed
+/// (masked, grouped as before the merge) and their largest, and the multipliers after the step.
 template <int n>
-double bound_complementarity_after(const BoundBlock<n>& blk, double alpha) {
-  return blk.mask
-      .cwiseProduct((blk.t + alpha * blk.dt).cwiseProduct(blk.lam + alpha * blk.dlam))
-      .maxCoeff();
+double bound_preview(const BoundBlock<n>& blk, double alpha, RiccatiIpm::StepPreview& p,
+                     double& lam_sum) {
+  const Eigen::Matrix<double, n, 1> lam = blk.lam + alpha * blk.dlam;
+  const Eigen::Matrix<double, n, 1> prod = blk.mask.cwiseProduct((blk.t + alpha * blk.dt).cwiseProduct(lam));
+  p.complementarity = std::max(p.complementarity, prod.maxCoeff());
+  lam_sum += lam.sum();
+  p.lam_max = std::max(p.lam_max, lam.maxCoeff());
+  return prod.sum();
 }
 
-double RiccatiIpm::complementarity_after(double alpha) const {
-  double worst = 0.0;
-  for (int k = 0; k <= N_; ++k) {
-    const StageWork& S = stages_[k];
-    worst = std::max({worst, bound_complementarity_after(S.xl, alpha),
-                      bound_complementarity_after(S.xu, alpha),
-                      bound_complementarity_after(S.ul, alpha),
-                      bound_complementarity_after(S.uu, alpha)});
-    if (S.t.size() > 0) {
-      worst = std::max({worst, (S.t + alpha * S.dt).cwiseProduct(S.lam + alpha * S.dlam).maxCoeff(),
-                        (S.s + alpha * S.ds).cwiseProduct(S.lam_s + alpha * S.dlam_s).maxCoeff()});
-    }
-  }
-  if (terminal_.active) {
-    worst = std::max(worst, (terminal_.t + alpha * terminal_.dt) * (terminal_.lam + alpha * terminal_.dlam));
-  }
-  return worst;
-}
-
-double RiccatiIpm::mu_after(double alpha) const {
-  double sum = 0.0;
-  for (int k = 0; k <= N_; ++k) {
-    const StageWork& S = stages_[k];
-    sum += bound_mu_sum(S.xl, alpha) + bound_mu_sum(S.xu, alpha) + bound_mu_sum(S.ul, alpha) +
-           bound_mu_sum(S.uu, alpha);
-    sum += (S.t + alpha * S.dt).dot(S.lam + alpha * S.dlam);
-    sum += (S.s + alpha * S.ds).dot(S.lam_s + alpha * S.dlam_s);
-  }
-  if (terminal_.active) {
-    sum += (terminal_.t + alpha * terminal_.dt) * (terminal_.lam + alpha * terminal_.dlam);
-  }
-  return num_inequalities_ > 0 ? sum / num_inequalities_ : 0.0;
-}
-
-RiccatiIpm::Norms RiccatiIpm::multiplier_scales() const {
-  Norms n;
-  double lam_sum = 0.0;
-  const auto add = [&](const auto& lam) {
-    if (lam.size() == 0) return;
-    lam_sum += lam.sum();
-    n.lam_max = std::max(n.lam_max, lam.maxCoeff());
+RiccatiIpm::StepPreview RiccatiIpm::preview_step(double alpha) const {
+  StepPreview p;
+  double sum = 0.0, lam_sum = 0.0;
+  const auto rows = [&](const ocp::GeneralVector& t, const ocp::GeneralVector& dt,
+                        const ocp::GeneralVector& lam, const ocp::GeneralVector& dlam) {
+    const ocp::GeneralVector t1 = t + alpha * dt, lam1 = lam + alpha * dlam;
+    sum += t1.dot(lam1);
+    if (t.size() == 0) return;
+    p.complementarity = std::max(p.complementarity, t1.cwiseProduct(lam1).maxCoeff());
+    lam_sum += lam1.sum();
+    p.lam_max = std::max(p.lam_max, lam1.maxCoeff());
   };
   for (int k = 0; k <= N_; ++k) {
     const StageWork& S = stages_[k];
-    if (k >= 1) {
-      add(S.xl.lam);
-      add(S.xu.lam);
-    }
-    if (k < N_) {
-      add(S.ul.lam);
-      add(S.uu.lam);
-      n.multiplier_max = std::max(n.multiplier_max, inf_norm(S.pi));
-      if (S.nu.size() > 0) n.multiplier_max = std::max(n.multiplier_max, inf_norm(S.nu));
-    }
-    add(S.lam);
-    add(S.lam_s);
+    const double xl = bound_preview(S.xl, alpha, p, lam_sum);
+    const double xu = bound_preview(S.xu, alpha, p, lam_sum);
+    const double ul = bound_preview(S.ul, alpha, p, lam_sum);
+    const double uu = bound_preview(S.uu, alpha, p, lam_sum);
+    sum += xl + xu + ul + uu;
+    rows(S.t, S.dt, S.lam, S.dlam);
+    rows(S.s, S.ds, S.lam_s, S.dlam_s);
   }
   if (terminal_.active) {
-    lam_sum += terminal_.lam;
-    n.lam_max = std::max(n.lam_max, terminal_.lam);
+    const double lam = terminal_.lam + alpha * terminal_.dlam;
+    const double prod = (terminal_.t + alpha * terminal_.dt) * lam;
+    sum += prod;
+    p.complementarity = std::max(p.complementarity, prod);
+    lam_sum += lam;
+    p.lam_max = std::max(p.lam_max, lam);
   }
-  n.lam_mean = num_inequalities_ > 0 ? lam_sum / num_inequalities_ : 0.0;
-  n.multiplier_max = std::max(n.multiplier_max, n.lam_max);
-  return n;
+  p.mu = num_inequalities_ > 0 ? sum / num_inequalities_ : 0.0;
+  p.lam_mean = num_inequalities_ > 0 ? lam_sum / num_inequalities_ : 0.0;
+  return p;
 }
 
 void RiccatiIpm::store_corrector_terms() {
@@ -1224,7 +1192,7 @@ void RiccatiIpm::store_corrector_terms() {
   terminal_.corr = terminal_.dt * terminal_.dlam;
 }
 
-void RiccatiIpm::take_step(double alpha) {
+void RiccatiIpm::take_step(double alpha, double* pi_nu_max) {
   for (int k = 0; k <= N_; ++k) {
     StageWork& S = stages_[k];
     if (k >= 1) S.x += alpha * S.dx;
@@ -1232,6 +1200,10 @@ void RiccatiIpm::take_step(double alpha) {
       S.u += alpha * S.du;
       S.pi += alpha * (S.pi_lin - S.pi);
       if (S.nu.size() > 0) S.nu += alpha * (S.nu_lin - S.nu);
+      if (pi_nu_max != nullptr) {
+        *pi_nu_max = std::max(*pi_nu_max, inf_norm(S.pi));
+        if (S.nu.size() > 0) *pi_nu_max = std::max(*pi_nu_max, inf_norm(S.nu));
+      }
     }
     bound_step_take(S.xl, alpha);
     bound_step_take(S.xu, alpha);
@@ -1425,12 +1397,14 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
       const double tau = std::max(options_.fraction_to_boundary, 1.0 - n.mu);
       const double alpha = std::min(1.0, tau * max_step_);
       const double rest = 1.0 - alpha, margin = 0.5 * tol;
+      const StepPreview after = preview_step(alpha);
       if (rest * n.primal <= margin * scale_primal_ && rest * n.stationarity <= margin * scale_iter_ &&
-          complementarity_after(alpha) <= margin * scale_comp) {
+          after.complementarity <= margin * scale_comp) {
         // This iterate is not written: the new one replaces it as the reference below.
         pending_best = false;
         compute_nu(qp);
-        take_step(alpha);
+        double pi_nu_max = 0.0;
+        take_step(alpha, &pi_nu_max);
         // The convergence test of the new iterate is the backend-independent KKT check of the
         // written solution (which the result reports anyway), with the tolerances scaled by
         // the new iterate's multipliers as in the test above: one residual pass instead of
@@ -1439,9 +1413,8 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
         // iterate, so it becomes the best one the loop compares against.
         write_solution(qp, solution);
         const ocp::KktResiduals kkt = ocp::kkt_residuals(qp, solution);
-        const Norms m = multiplier_scales();
-        scale_iter_ = std::max(scale_dual_, m.multiplier_max);
-        const double scale_comp_new = std::max(scale_dual_, m.lam_mean);
+        scale_iter_ = std::max({scale_dual_, pi_nu_max, after.lam_max});
+        const double scale_comp_new = std::max(scale_dual_, after.lam_mean);
         if (kkt.stationarity <= tol * scale_iter_ && kkt.dual <= tol * scale_iter_ &&
             kkt.primal <= tol * scale_primal_ && kkt.complementarity <= tol * scale_comp_new) {
           result.iterations = it + 1;
@@ -1452,7 +1425,7 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
       }
     }
     const double alpha_aff = std::min(1.0, max_step_);
-    const double mu_aff = mu_after(alpha_aff);
+    const double mu_aff = preview_step(alpha_aff).mu;
     const double sigma = std::clamp(std::pow(mu_aff / n.mu, 3.0), 0.0, 1.0);
     // ... and corrector with the same factorisation.
     // The centring target never goes below what the tolerance needs: a smaller mu only

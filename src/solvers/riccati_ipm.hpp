@@ -138,6 +138,11 @@ class RiccatiIpm {
   SolveResult solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start,
                     ocp::OcpSolution& solution);
 
+  struct StepPreview {
+    double mu = 0.0, complementarity = 0.0;  // mean and largest product after the step
+    double lam_mean = 0.0, lam_max = 0.0;    // inequality multipliers after the step
+  };
+
  private:
   struct Norms {
     double stationarity = 0.0, primal = 0.0, complementarity = 0.0, mu = 0.0, lam_max = 0.0;
@@ -175,13 +180,13 @@ class RiccatiIpm {
   void recover_inequalities(const ocp::OcpQp& qp);
   /// Largest alpha <= cap keeping one stage's slacks and multipliers nonnegative.
   static double stage_max_step(const StageWork& S, double cap);
-  double mu_after(double alpha) const;
-  double complementarity_after(double alpha) const;
-  /// The multiplier scales of the current iterate, as compute_residuals gives them:
-  /// multiplier_max (every multiplier, pi and nu included) and lam_mean.
-  Norms multiplier_scales() const;
+  /// The inequalities after a step alpha, without taking it (one pass): the mean and the
+  /// largest product (t + alpha dt)(lam + alpha dlam), and the mean and the largest multiplier
+  /// lam + alpha dlam (pi and nu come from take_step).
+  StepPreview preview_step(double alpha) const;
   void store_corrector_terms();
-  void take_step(double alpha);
+  /// pi_nu_max (may be null): raised to the largest |pi|, |nu| after the step.
+  void take_step(double alpha, double* pi_nu_max = nullptr);
   void write_solution(const ocp::OcpQp& qp, ocp::OcpSolution& solution) const;
 
   SolverSettings settings_;
