@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "quadmpc/common/random.hpp"
 #include "quadmpc/design/terminal_set.hpp"
@@ -144,6 +145,7 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
   obstacles::FreeRegion region;
   std::vector<design::PositionHalfplane> frozen;
   frozen.reserve(s.obstacles.size());
+  std::optional<design::TerminalLevelTable> terminal_table;  // for `frozen`, from the switch on
   bool stage2 = false;
   double terminal_level = 0.0;
 
@@ -206,15 +208,17 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
 
     // 5. Terminal level for the frozen constraints about the current target.
     if (stage2) {
-      if (frozen.empty())  // the frozen region's halfplanes, built once at the switch
+      if (frozen.empty()) {  // the frozen region's halfplanes, built once at the switch
         for (const auto& h : region) frozen.push_back({h.normal, h.offset});
-      const design::TerminalLevel tl = design::largest_terminal_level(
-          design.dare.P, design::terminal_constraints(tr.x_r, tr.u_r, design.dare.K, cfg.max_tilt,
-                                                      design.u_lb, design.u_ub, frozen));
+        // a'P^-1 a of every row once; each step then only updates the slacks (no allocation).
+        terminal_table.emplace(design.dare.P, design.dare.K, cfg.max_tilt, design.u_lb,
+                               design.u_ub, frozen);
+      }
+      const design::TerminalLevelTable::Level tl = terminal_table->level(tr.x_r, tr.u_r);
       terminal_level = std::min(cfg.stage2_terminal_level, tl.c_max);
       if (sum.terminal_binding.empty()) {
         sum.terminal_c_max = tl.c_max;
-        sum.terminal_binding = tl.binding;
+        if (tl.binding_index >= 0) sum.terminal_binding = terminal_table->name(tl.binding_index);
       }
     }
     row.terminal_level = stage2 ? terminal_level : 0.0;

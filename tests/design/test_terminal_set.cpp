@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "design_test_systems.hpp"
+#include "quadmpc/common/random.hpp"
 #include "quadmpc/design/riccati.hpp"
 #include "quadmpc/design/terminal_set.hpp"
 
@@ -193,6 +194,51 @@ TEST(TerminalConstraints, HoverLqrTerminalSetSampledCheck) {
   check_level(dare.P, rows, level, rng, 20000);
   RecordProperty("c_max", std::to_string(level.c_max));
   RecordProperty("binding", level.binding);
+}
+
+TEST(TerminalLevelTable, GivesExactlyTheLevelOfTheRowsAtEveryTarget) {
+  // The closed loop's per-step form: a'P^-1 a once, the slacks per target. Over targets inside
+  // and outside the tilt, input and halfplane rows, it must give the very numbers (and binding
+  // row) of largest_terminal_level on terminal_constraints' rows.
+  StateMatrix A;
+  InputMatrix B;
+  test::hover_zoh(A, B);
+  const DareResult dare = solve_dare(A, B, StateMatrix::Identity(), 0.02 * InputWeightMatrix::Identity());
+  ASSERT_TRUE(dare.ok) << dare.error;
+  const double u_max = test::kMass * test::kGravity / 4.0, max_tilt = 0.5;
+  const InputVector u_lb = InputVector::Constant(-u_max), u_ub = InputVector::Constant(u_max);
+  const std::vector<PositionHalfplane> halfplanes = {{Eigen::Vector2d(0.6, 0.8), 5.5},
+                                                     {Eigen::Vector2d(-1.0, 0.0), -6.0}};
+  TerminalLevelTable table(dare.P, dare.K, max_tilt, u_lb, u_ub, halfplanes);
+  Random rng(23);
+  int violated = 0, bounded = 0;
+  for (int i = 0; i < 500; ++i) {
+    StateVector s_r = StateVector::Zero();
+    s_r(state_index::kX) = rng.uniform(0.0, 8.0);
+    s_r(state_index::kY) = rng.uniform(0.0, 8.0);
+    s_r(state_index::kZ) = rng.uniform(0.5, 2.0);
+    s_r(state_index::kPhi) = rng.uniform(-0.6, 0.6);
+    s_r(state_index::kTheta) = rng.uniform(-0.6, 0.6);
+    InputVector u_r;
+    for (int j = 0; j < kInputs; ++j) u_r(j) = rng.uniform(-1.1 * u_max, 1.1 * u_max);
+    const TerminalLevel want = largest_terminal_level(
+        dare.P, terminal_constraints(s_r, u_r, dare.K, max_tilt, u_lb, u_ub, halfplanes));
+    const TerminalLevelTable::Level got = table.level(s_r, u_r);
+    ASSERT_EQ(got.c_max, want.c_max) << i;
+    ASSERT_EQ(got.binding_index, want.binding_index) << i;
+    if (got.binding_index >= 0) {
+      EXPECT_EQ(table.name(got.binding_index), want.binding) << i;
+    }
+    violated += got.c_max == 0.0;
+    bounded += got.c_max > 0.0 && std::isfinite(got.c_max);
+  }
+  EXPECT_GT(violated, 50);  // both kinds of target were drawn
+  EXPECT_GT(bounded, 50);
+  StateVector bad = StateVector::Zero();
+  bad(state_index::kPhi) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(table.level(bad, InputVector::Zero()), std::invalid_argument);
+  EXPECT_THROW(TerminalLevelTable(Eigen::MatrixXd::Identity(3, 3), dare.K, max_tilt, u_lb, u_ub, {}),
+               std::invalid_argument);
 }
 
 TEST(TerminalConstraints, TargetBehindHalfplaneGivesZero) {

@@ -1,4 +1,4 @@
-// select() and DenseQpSolver::solve() must not allocate: this executable replaces malloc (glibc
+// select(), DenseQpSolver::solve() and TerminalLevelTable::level() must not allocate: this executable replaces malloc (glibc
 // lets a program interpose it; the real one is __libc_malloc) with a counting wrapper that is
 // switched on only around the calls under test. Skipped under AddressSanitizer, which owns
 // malloc itself.
@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "quadmpc/design/terminal_set.hpp"
 #include "quadmpc/target/target_selector.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -48,6 +49,30 @@ struct CountMallocs {
   long count() const { return g_mallocs.load(); }
 };
 #endif
+
+TEST(NoAllocation, TerminalLevelDoesNotAllocate) {
+#if !QUADMPC_COUNT_MALLOC
+  GTEST_SKIP() << "malloc counting needs glibc without AddressSanitizer";
+#else
+  const Eigen::MatrixXd P = 2.0 * Eigen::MatrixXd::Identity(kStates, kStates);
+  GainMatrix K = GainMatrix::Zero();
+  K(0, 6) = 0.3;
+  K(1, 7) = -0.2;
+  design::TerminalLevelTable table(P, K, 0.5, InputVector::Constant(-1.0), InputVector::Constant(1.0),
+                                   {{Eigen::Vector2d(1.0, 0.0), -2.0}, {Eigen::Vector2d(0.0, 1.0), -3.0}});
+  StateVector s_r = StateVector::Zero();
+  double sum = 0.0;
+  {
+    CountMallocs counter;
+    for (int i = 0; i < 100; ++i) {
+      s_r(0) = 0.01 * i;
+      sum += table.level(s_r, InputVector::Zero()).c_max;
+    }
+    EXPECT_EQ(counter.count(), 0);
+  }
+  EXPECT_GT(sum, 0.0);
+#endif
+}
 
 TEST(NoAllocation, SelectDoesNotAllocate) {
 #if !QUADMPC_COUNT_MALLOC

@@ -3,8 +3,10 @@
 // deviation e = s - s_r (PAPER_NOTES "Terminal set size"). For a row a'e <= b with b >= 0,
 //   max_{e'Pe <= c} a'e = sqrt(c a'P^-1 a),  so  c_max = min_i b_i^2 / (a_i'P^-1 a_i),
 // attained at e* = sqrt(c) P^-1 a / sqrt(a'P^-1 a).
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -54,5 +56,43 @@ std::vector<DeviationConstraint> terminal_constraints(
     const StateVector& s_r, const InputVector& u_r, const GainMatrix& K, double max_tilt,
     const InputVector& u_lb, const InputVector& u_ub,
     const std::vector<PositionHalfplane>& halfplanes);
+
+/// Number of rows terminal_constraints gives for `halfplanes` halfplanes.
+inline std::size_t terminal_constraint_count(std::size_t halfplanes) {
+  return 4 + 2 * static_cast<std::size_t>(kInputs) + halfplanes;
+}
+
+/// The slacks b of terminal_constraints' rows (same order, same formulas) into b, which must
+/// hold terminal_constraint_count(halfplanes.size()) entries.
+void terminal_slacks(const StateVector& s_r, const InputVector& u_r, double max_tilt,
+                     const InputVector& u_lb, const InputVector& u_ub,
+                     const std::vector<PositionHalfplane>& halfplanes, std::span<double> b);
+
+/// The stage-2 terminal level about a moving target with fixed K, bounds and frozen halfplanes.
+/// The rows' directions a_i do not depend on the target, so a_i'P^-1 a_i is computed once (by
+/// the same operations as largest_terminal_level) and each level() is one pass over the slacks,
+/// without allocation: the same c_max and binding row as
+/// largest_terminal_level(P, terminal_constraints(s_r, u_r, K, max_tilt, u_lb, u_ub, halfplanes)).
+/// The constructor throws as largest_terminal_level does.
+class TerminalLevelTable {
+ public:
+  TerminalLevelTable(const Eigen::MatrixXd& P, const GainMatrix& K, double max_tilt,
+                     const InputVector& u_lb, const InputVector& u_ub,
+                     std::vector<PositionHalfplane> halfplanes);
+  struct Level {
+    double c_max = std::numeric_limits<double>::infinity();
+    int binding_index = -1;  ///< -1 if nothing binds
+  };
+  Level level(const StateVector& s_r, const InputVector& u_r);
+  const std::string& name(int row) const { return names_.at(static_cast<std::size_t>(row)); }
+
+ private:
+  double max_tilt_;
+  InputVector u_lb_, u_ub_;
+  std::vector<PositionHalfplane> halfplanes_;
+  std::vector<double> q_;  // a_i'P^-1 a_i
+  std::vector<std::string> names_;
+  std::vector<double> b_;  // slack workspace
+};
 
 }  // namespace quadmpc::design
