@@ -219,6 +219,15 @@ BenchReport run_bench(const Scenario& s, const BenchOptions& o,
     h.ipopt = stats(t_ipopt);
     h.riccati = stats(t_riccati);
     h.floor = stats(t_floor);
+    std::vector<double> ratios;
+    for (std::size_t i = 0; i < t_ipopt.size(); ++i) {
+      if (t_riccati[i] > 0.0) ratios.push_back(t_ipopt[i] / t_riccati[i]);
+    }
+    if (!ratios.empty()) {
+      h.ratio_per_qp_median = median(ratios);
+      h.ratio_per_qp_p5 = percentile(ratios, 5.0);
+      h.ratio_per_qp_min = *std::min_element(ratios.begin(), ratios.end());
+    }
     report.horizons.push_back(h);
   }
   say("whole scenario end to end with each backend");
@@ -250,6 +259,9 @@ std::string bench_text(const BenchReport& r) {
            "x, p95 " + fmt("%.1f", h.ipopt.p95_us / h.riccati.p95_us) +
            "x; riccati/floor: median " + fmt("%.1f", h.riccati.median_us / h.floor.median_us) +
            ", p95 " + fmt("%.1f", h.riccati.p95_us / h.floor.p95_us) + "\n";
+    out += "  per-QP ratio ipopt/riccati (each QP timed back to back): median " +
+           fmt("%.1f", h.ratio_per_qp_median) + "x, p5 " + fmt("%.1f", h.ratio_per_qp_p5) +
+           "x, least " + fmt("%.1f", h.ratio_per_qp_min) + "x\n";
   }
   out += "whole scenario (controller design + closed loop, median of runs):\n";
   for (const auto& e : r.end_to_end) {
@@ -286,7 +298,10 @@ nlohmann::json bench_json(const BenchReport& r) {
                              {"u0_agree", h.u0_agree},
                              {"max_u0_difference", h.max_u0_difference},
                              {"ratio_ipopt_riccati_median", h.ipopt.median_us / h.riccati.median_us},
-                             {"ratio_riccati_floor_median", h.riccati.median_us / h.floor.median_us}});
+                             {"ratio_riccati_floor_median", h.riccati.median_us / h.floor.median_us},
+                             {"ratio_per_qp_median", h.ratio_per_qp_median},
+                             {"ratio_per_qp_p5", h.ratio_per_qp_p5},
+                             {"ratio_per_qp_min", h.ratio_per_qp_min}});
   }
   j["end_to_end"] = nlohmann::json::array();
   for (const auto& e : r.end_to_end) {

@@ -164,6 +164,9 @@ TEST(Cli, BenchPrintsFiguresForEveryBackendAndRejectsBadInput) {
   EXPECT_EQ(h["solved_riccati"], 5);
   EXPECT_EQ(h["u0_agree"], 5);
   EXPECT_LE(h["max_u0_difference"].get<double>(), 1e-5);
+  EXPECT_GT(h["ratio_per_qp_median"].get<double>(), 0.0);
+  EXPECT_LE(h["ratio_per_qp_min"].get<double>(), h["ratio_per_qp_p5"].get<double>());
+  EXPECT_LE(h["ratio_per_qp_p5"].get<double>(), h["ratio_per_qp_median"].get<double>());
   for (const char* backend : {"ipopt", "riccati", "floor"}) {
     EXPECT_GT(h[backend]["median_us"].get<double>(), 0.0) << backend;
     EXPECT_GE(h[backend]["p95_us"].get<double>(), h[backend]["median_us"].get<double>()) << backend;
@@ -175,7 +178,7 @@ TEST(Cli, BenchPrintsFiguresForEveryBackendAndRejectsBadInput) {
   // The text form names every figure the issue asks for.
   const Result t = run("bench --set duration=2 --horizons 5 --qps 2 --repeats 1 --ipopt-repeats 1 --runs 1 --ipopt-runs 1");
   ASSERT_EQ(t.status, 0) << t.err;
-  for (const char* s : {"median", "p95", "ipopt", "riccati", "floor", "ratio ipopt/riccati", "riccati/floor",
+  for (const char* s : {"median", "p95", "ipopt", "riccati", "floor", "ratio ipopt/riccati", "riccati/floor", "per-QP ratio",
                         "whole scenario"})
     EXPECT_NE(t.out.find(s), std::string::npos) << s;
   EXPECT_NE(t.err.find("bench: recording"), std::string::npos);  // progress on stderr

@@ -37,6 +37,9 @@ struct HorizonBench {
   int solved_ipopt = 0, solved_riccati = 0;  ///< status solved
   int u0_agree = 0;              ///< QPs both solved with |u0_r - u0_i| <= 1e-5 max(1, |u0_i|)
   double max_u0_difference = 0.0;  ///< the largest such relative difference (both solved)
+  /// Per QP, Ipopt's time over riccati's (the two timed back to back on the same QP, so a
+  /// change of the machine's speed during the bench moves both): median, 5th percentile, least.
+  double ratio_per_qp_median = 0.0, ratio_per_qp_p5 = 0.0, ratio_per_qp_min = 0.0;
 };
 
 struct EndToEnd {
