@@ -173,21 +173,30 @@ TEST(TerminalConstraints, RowsMatchTheirDefinitions) {
   }
 }
 
+/// The paper's stage-2 setting: P, K from the DARE of the hover model (Q = I, R = 0.02 I), the
+/// rotor bounds -+ m g / 4 and two obstacle halfplanes near (4, 4).
+struct HoverStage2 {
+  DareResult dare;
+  double u_max = test::kMass * test::kGravity / 4.0;
+  InputVector u_lb = InputVector::Constant(-u_max), u_ub = InputVector::Constant(u_max);
+  std::vector<PositionHalfplane> halfplanes = {{Eigen::Vector2d(0.6, 0.8), 5.5},
+                                               {Eigen::Vector2d(-1.0, 0.0), -6.0}};
+  HoverStage2() {
+    StateMatrix A;
+    InputMatrix B;
+    test::hover_zoh(A, B);
+    dare = solve_dare(A, B, StateMatrix::Identity(), 0.02 * InputWeightMatrix::Identity());
+  }
+};
+
 TEST(TerminalConstraints, HoverLqrTerminalSetSampledCheck) {
-  // Stage-2 set of the paper: P, K from the DARE of the hover model (Q = I, R = 0.02 I),
-  // target in free space near one obstacle halfplane.
-  StateMatrix A;
-  InputMatrix B;
-  test::hover_zoh(A, B);
-  const DareResult dare = solve_dare(A, B, StateMatrix::Identity(), 0.02 * InputWeightMatrix::Identity());
+  // Stage-2 set of the paper, target in free space near one obstacle halfplane.
+  const HoverStage2 h;
+  const DareResult& dare = h.dare;
   ASSERT_TRUE(dare.ok) << dare.error;
   StateVector s_r = StateVector::Zero();
   s_r.head<3>() << 4.0, 4.0, 1.0;
-  const double u_max = test::kMass * test::kGravity / 4.0;
-  const InputVector u_lb = InputVector::Constant(-u_max), u_ub = InputVector::Constant(u_max);
-  const std::vector<PositionHalfplane> halfplanes = {{Eigen::Vector2d(0.6, 0.8), 5.5},
-                                                     {Eigen::Vector2d(-1.0, 0.0), -6.0}};
-  const auto rows = terminal_constraints(s_r, InputVector::Zero(), dare.K, 0.5, u_lb, u_ub, halfplanes);
+  const auto rows = terminal_constraints(s_r, InputVector::Zero(), dare.K, 0.5, h.u_lb, h.u_ub, h.halfplanes);
   const TerminalLevel level = largest_terminal_level(dare.P, rows);
   ASSERT_GT(level.c_max, 0.0);
   Random rng(17);
@@ -200,15 +209,12 @@ TEST(TerminalLevelTable, GivesExactlyTheLevelOfTheRowsAtEveryTarget) {
   // The closed loop's per-step form: a'P^-1 a once, the slacks per target. Over targets inside
   // and outside the tilt, input and halfplane rows, it must give the very numbers (and binding
   // row) of largest_terminal_level on terminal_constraints' rows.
-  StateMatrix A;
-  InputMatrix B;
-  test::hover_zoh(A, B);
-  const DareResult dare = solve_dare(A, B, StateMatrix::Identity(), 0.02 * InputWeightMatrix::Identity());
+  const HoverStage2 h;
+  const DareResult& dare = h.dare;
   ASSERT_TRUE(dare.ok) << dare.error;
-  const double u_max = test::kMass * test::kGravity / 4.0, max_tilt = 0.5;
-  const InputVector u_lb = InputVector::Constant(-u_max), u_ub = InputVector::Constant(u_max);
-  const std::vector<PositionHalfplane> halfplanes = {{Eigen::Vector2d(0.6, 0.8), 5.5},
-                                                     {Eigen::Vector2d(-1.0, 0.0), -6.0}};
+  const double u_max = h.u_max, max_tilt = 0.5;
+  const InputVector &u_lb = h.u_lb, &u_ub = h.u_ub;
+  const std::vector<PositionHalfplane>& halfplanes = h.halfplanes;
   TerminalLevelTable table(dare.P, dare.K, max_tilt, u_lb, u_ub, halfplanes);
   Random rng(23);
   int violated = 0, bounded = 0;
