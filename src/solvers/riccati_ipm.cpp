@@ -1333,6 +1333,13 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
   }
 
   const double tol = settings_.tolerance;
+  // The convergence test, on the solver's own residuals and on the KKT check of a written
+  // solution alike (scale_iter_ and scale_comp from the multipliers of the iterate tested).
+  const auto within_tolerance = [&](double stationarity, double primal, double complementarity,
+                                    double scale_comp) {
+    return stationarity <= tol * scale_iter_ && primal <= tol * scale_primal_ &&
+           complementarity <= tol * scale_comp;
+  };
   const double divergence = options_.divergence_threshold * (1.0 + scale_dual_);
   int stalled = 0, best_iteration = -1;
   double best_merit = std::numeric_limits<double>::infinity();
@@ -1349,8 +1356,7 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
     // weakly active constraints, which one large multiplier elsewhere must not loosen.
     scale_iter_ = std::max(scale_dual_, n.multiplier_max);
     const double scale_comp = std::max(scale_dual_, n.lam_mean);
-    if (n.stationarity <= tol * scale_iter_ && n.primal <= tol * scale_primal_ &&
-        n.complementarity <= tol * scale_comp) {
+    if (within_tolerance(n.stationarity, n.primal, n.complementarity, scale_comp)) {
       write_solution(qp, solution);
       return finish(SolveStatus::kSolved, "converged");
     }
@@ -1415,8 +1421,8 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
         const ocp::KktResiduals kkt = ocp::kkt_residuals(qp, solution);
         scale_iter_ = std::max({scale_dual_, pi_nu_max, after.lam_max});
         const double scale_comp_new = std::max(scale_dual_, after.lam_mean);
-        if (kkt.stationarity <= tol * scale_iter_ && kkt.dual <= tol * scale_iter_ &&
-            kkt.primal <= tol * scale_primal_ && kkt.complementarity <= tol * scale_comp_new) {
+        if (kkt.dual <= tol * scale_iter_ &&
+            within_tolerance(kkt.stationarity, kkt.primal, kkt.complementarity, scale_comp_new)) {
           result.iterations = it + 1;
           return finish(SolveStatus::kSolved, "converged", &kkt);
         }
