@@ -52,8 +52,8 @@ function(quadmpc_component name)
   endif()
 endfunction()
 
-quadmpc_component(forest)
-quadmpc_component(scenario DEPS yaml-cpp quadmpc_forest)
+quadmpc_component(forest DEPS quadmpc_obstacles)
+quadmpc_component(scenario DEPS yaml-cpp nlohmann_json::nlohmann_json quadmpc_forest)
 quadmpc_component(plant)
 quadmpc_component(model DEPS quadmpc_plant)
 quadmpc_component(design DEPS ${SLICOT_LIBRARY} ${LAPACK_LIBRARIES} gfortran)
@@ -116,6 +116,12 @@ if(QUADMPC_BUILD_TESTS)
     # The plotting tool on a short run and a small sweep (skips with 77 without matplotlib).
     add_test(NAME plots COMMAND ${PROJECT_SOURCE_DIR}/tests/plots/test_plot.sh $<TARGET_FILE:quadmpc>)
     set_tests_properties(plots PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  endif()
+  if(TARGET quadmpc)
+    # `quadmpc schema` through a real JSON Schema validator (python3-jsonschema, Debian's python).
+    add_test(NAME schema_validator COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/scenario/test_schema.py
+             $<TARGET_FILE:quadmpc> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(schema_validator PROPERTIES TIMEOUT 120)
   endif()
   if(TARGET test_cli AND TARGET quadmpc)
     add_dependencies(test_cli quadmpc)  # these tests run the binary

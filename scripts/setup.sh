@@ -13,7 +13,7 @@ PACKAGES=(
   build-essential cmake pkg-config gfortran
   libeigen3-dev libyaml-cpp-dev coinor-libipopt-dev libcli11-dev libgtest-dev
   libslicot-dev liblapack-dev libblas-dev nlohmann-json3-dev libbenchmark-dev
-  python3-matplotlib python3-numpy
+  python3-matplotlib python3-numpy python3-jsonschema python3-yaml
   parallel
 )
 

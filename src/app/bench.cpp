@@ -49,7 +49,7 @@ TimingStats stats(const std::vector<double>& per_qp_us) {
   return t;
 }
 
-std::string backend_name(SolverKind kind) { return kind == SolverKind::kIpopt ? "ipopt" : "riccati"; }
+std::string backend_name(SolverKind kind) { return std::string(enum_name(kind)); }
 
 Scenario with_horizon(Scenario s, int N) {
   s.controller.stage1_horizon = N;

@@ -47,7 +47,7 @@ LoadedScenario load(const std::string& path, const std::vector<std::string>& ove
 nlohmann::json analysis_json(const Scenario& s, const sim::ControllerDesign& d) {
   nlohmann::json j;
   j["scenario"] = s.name;
-  j["discretization"] = s.controller.discretization == Discretization::kZoh ? "zoh" : "euler";
+  j["discretization"] = std::string(enum_name(s.controller.discretization));
   j["dt"] = s.controller.dt;
   j["vehicle"] = {{"mass", s.vehicle.mass},
                   {"arm_length", s.vehicle.arm_length},
@@ -177,6 +177,18 @@ std::filesystem::path fresh_output_dir(const std::string& scenario_name) {
   std::filesystem::path p = scenario_name;
   for (int i = 2; std::filesystem::exists(p); ++i) p = scenario_name + "-" + std::to_string(i);
   return p;
+}
+
+void prepare_output_dir(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(dir, ec);
+  if (fs::exists(status) && !fs::is_directory(status))
+    throw InputError("--out", 0, 0, "",
+                     "cannot write the run into '" + dir.string() + "' (expected a folder or a new path, got an existing file)");
+  fs::create_directories(dir, ec);
+  if (ec)
+    throw InputError("--out", 0, 0, "", "cannot create the output folder '" + dir.string() + "' (" + ec.message() + ")");
 }
 
 void write_run(const std::filesystem::path& dir, const Scenario& s, const sim::RunResult& r) {

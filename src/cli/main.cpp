@@ -21,6 +21,7 @@
 #include "quadmpc/app/sweep.hpp"
 #include "quadmpc/common/error.hpp"
 #include "quadmpc/io/files.hpp"
+#include "quadmpc/scenario/schema.hpp"
 #include "quadmpc/sim/closed_loop.hpp"
 #include "quadmpc/sim/controller_design.hpp"
 
@@ -58,8 +59,9 @@ int run_analyze(const CommonOptions& o, bool json) {
 int run_run(const CommonOptions& o, const std::string& out, bool quiet) {
   const auto loaded = quadmpc::app::load(o.scenario, o.sets);
   const auto design = quadmpc::sim::design_controller(loaded.scenario, loaded.locations);
-  const auto result = quadmpc::sim::run_closed_loop(loaded.scenario, design);
   const std::filesystem::path dir = out.empty() ? quadmpc::app::fresh_output_dir(loaded.scenario.name) : std::filesystem::path(out);
+  quadmpc::app::prepare_output_dir(dir);  // before the flight, so a bad --out costs nothing
+  const auto result = quadmpc::sim::run_closed_loop(loaded.scenario, design);
   quadmpc::app::write_run(dir, loaded.scenario, result);
   if (!quiet) std::cout << quadmpc::app::summary_text(result.summary, dir);
   return kExitOk;
@@ -368,6 +370,14 @@ int main(int argc, char** argv) {
   bench->add_flag("--json", bench_opts.json, "one JSON object on stdout");
   bench->add_flag("--quiet", bench_opts.quiet, "no progress lines on stderr");
 
+  bool schema_markdown = false;
+  CLI::App* schema = app.add_subcommand(
+      "schema", "Print the JSON Schema (draft 2020-12) of scenario files, from the same declaration of "
+                "the keys the loader reads (types, enums, ranges, units, defaults; no unknown keys), for "
+                "an editor's YAML language server or any JSON Schema validator. --markdown prints the key "
+                "table of scenarios/README.md instead.");
+  schema->add_flag("--markdown", schema_markdown, "the Markdown key table instead of the JSON Schema");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -388,6 +398,10 @@ int main(int argc, char** argv) {
     if (merge->parsed()) return run_merge(merge_dirs, merge_out);
     if (compare->parsed()) return run_compare(compare_opts);
     if (bench->parsed()) return run_bench(bench_opts);
+    if (schema->parsed()) {
+      std::cout << (schema_markdown ? quadmpc::scenario_key_table() : quadmpc::scenario_json_schema());
+      return kExitOk;
+    }
   } catch (const quadmpc::InputError& e) {
     std::cerr << e.what() << "\n";
     return kExitInput;

@@ -3,6 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "quadmpc/obstacles/cylinder.hpp"
+
+// Each obstacle a scenario may hold becomes one general row of every stage.
+static_assert(quadmpc::ocp::kMaxGeneral >= static_cast<int>(quadmpc::obstacles::kMaxObstacles));
+
 namespace quadmpc::mpc {
 
 std::string_view to_string(InputSource source) {

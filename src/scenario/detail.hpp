@@ -1,6 +1,9 @@
 #pragma once
 // Internals of the scenario loader shared by its .cpp files (not installed, not public).
+#include <array>
+#include <complex>
 #include <map>
+#include <type_traits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -12,10 +15,6 @@ namespace quadmpc::scenario_detail {
 
 inline constexpr int kMaxNestingDepth = 64;               ///< maps + lists nested in a document
 inline constexpr std::size_t kMaxInputBytes = 1u << 20;   ///< 1 MiB: a scenario is a few kB
-/// Obstacles the OCP can hold: ocp::kMaxGeneral (ocp_qp.hpp) rows per stage, one halfplane per
-/// obstacle. Hard-coded so the scenario component does not depend on the OCP component.
-inline constexpr std::size_t kMaxObstacles = 40;
-inline constexpr std::size_t kEigenvalueCount = 13;       ///< kAugmented observer poles
 
 /// Where a document's text comes from, and how yaml-cpp's 0-based marks map to what we report.
 /// A file: line = mark.line + 1, column = mark.column + 1. A --set value: line = the override's
@@ -76,6 +75,24 @@ std::string sanitize(const std::string& text);
 
 /// Shortest text that reads back to the same double (std::to_chars), e.g. "0.1", "1e-05".
 std::string format_double(double value);
+
+/// A double-quoted YAML string (bytes >= 0x80 pass through: the text is UTF-8).
+std::string quoted(const std::string& text);
+
+/// "[a, b, c]": the flow list of a fixed-length list of numbers or integers.
+template <class T, std::size_t N>
+std::string flow_list(const std::array<T*, N>& values) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < N; ++i) {
+    out += i == 0 ? "" : ", ";
+    if constexpr (std::is_floating_point_v<std::remove_const_t<T>>) out += format_double(*values[i]);
+    else out += std::to_string(*values[i]);
+  }
+  return out + "]";
+}
+
+/// Eigenvalues as the loader reads them: a flow list of numbers (real) and [re, im] pairs.
+std::string poles_text(const std::vector<std::complex<double>>& poles);
 
 /// Edit distance (optimal string alignment, case-insensitive), for "did you mean".
 int edit_distance(const std::string& a, const std::string& b);

@@ -389,35 +389,29 @@ class MapSlot : public Slot {
   bool require_all_;
 };
 
-SlotPtr cylinder_slot(Cylinder& cylinder, bool require_all) {
-  return std::make_unique<MapSlot>(
-      std::vector<Field>{
-          {"center", [&cylinder] { return std::make_unique<NumberListSlot>(std::vector<double*>{&cylinder.cx, &cylinder.cy}); }},
-          {"radius", [&cylinder] { return std::make_unique<DoubleSlot>(cylinder.radius); }},
-      },
-      require_all);
-}
-
-/// obstacles: a list of {center: [x, y], radius: r}; the whole list is replaced.
-class ObstacleListSlot : public Slot {
+/// A list of maps whose keys Item::fields declares (obstacles: {center: [x, y], radius: r});
+/// every key is required in each item, and the whole list is replaced.
+template <class Item>
+class MapListSlot : public Slot {
  public:
-  explicit ObstacleListSlot(std::vector<Cylinder>& obstacles) : obstacles_(obstacles) {}
+  explicit MapListSlot(std::vector<Item>& items) : items_(items) {}
   void decode(const Node& node, const std::string& path, Decoder& d) const override {
     if (node.kind != Node::Kind::kSequence)
-      d.fail(node, path,
-             "wrong type (expected a list of {center: [x, y], radius: r} maps, got " + describe(node) + ")");
+      d.fail(node, path, "wrong type (expected a list of maps with keys " + key_names() + ", got " + describe(node) + ")");
     d.record(path, node, true);
-    std::vector<Cylinder> obstacles(node.items.size());
+    std::vector<Item> items(node.items.size());
     for (std::size_t i = 0; i < node.items.size(); ++i)
-      cylinder_slot(obstacles[i], true)->decode(node.items[i], join(path, std::to_string(i)), d);
-    obstacles_ = std::move(obstacles);
+      item_slot(items[i], true)->decode(node.items[i], join(path, std::to_string(i)), d);
+    items_ = std::move(items);
   }
   SlotPtr child(const std::string& segment, const std::string& path, const Location& where) const override {
-    return cylinder_slot(obstacles_[parse_index(segment, obstacles_.size(), path, where)], false);
+    return item_slot(items_[parse_index(segment, items_.size(), path, where)], false);
   }
 
  private:
-  std::vector<Cylinder>& obstacles_;
+  static SlotPtr item_slot(Item& item, bool require_all);
+  static std::string key_names();
+  std::vector<Item>& items_;
 };
 
 /// One eigenvalue: a number (real) or [re, im].
@@ -458,8 +452,8 @@ class EigenvalueListSlot : public Slot {
   void decode(const Node& node, const std::string& path, Decoder& d) const override {
     if (node.kind != Node::Kind::kSequence)
       d.fail(node, path,
-             "wrong type (expected a list of " + std::to_string(scenario_detail::kEigenvalueCount) +
-                 " eigenvalues, got " + describe(node) + ")");
+             "wrong type (expected a list of " + std::to_string(kAugmented) + " eigenvalues, got " +
+                 describe(node) + ")");
     d.record(path, node, true);
     std::vector<std::complex<double>> values(node.items.size());
     for (std::size_t i = 0; i < node.items.size(); ++i)
@@ -475,113 +469,83 @@ class EigenvalueListSlot : public Slot {
 };
 
 // ---- The schema ------------------------------------------------------------------------------
-// Key names and nesting: scenarios/README.md documents each one (unit, default, constraint).
+// The slots are built from the one declaration of the keys (the `fields` of each config struct,
+// common/fields.hpp), eagerly: each map's slots are bound to the fields of the struct being filled.
 
-MakeSlot number(double& v) { return [&v] { return std::make_unique<DoubleSlot>(v); }; }
-MakeSlot integer(int& v) { return [&v] { return std::make_unique<IntSlot>(v); }; }
-MakeSlot vector3(Vector3& v) {
-  return [&v] { return std::make_unique<NumberListSlot>(std::vector<double*>{&v[0], &v[1], &v[2]}); };
+class SlotBuilder {
+ public:
+  std::vector<Field> fields;
+
+  void number(std::string_view name, double& v, const FieldMeta&) {
+    add(name, [&v] { return std::make_unique<DoubleSlot>(v); });
+  }
+  void integer(std::string_view name, int& v, const FieldMeta&) {
+    add(name, [&v] { return std::make_unique<IntSlot>(v); });
+  }
+  void integer(std::string_view name, std::uint64_t& v, const FieldMeta&) {
+    add(name, [&v] { return std::make_unique<IntegerSlot<std::uint64_t>>(v); });
+  }
+  void text(std::string_view name, std::string& v, const FieldMeta&) {
+    add(name, [&v] { return std::make_unique<StringSlot>(v); });
+  }
+  template <class Enum>
+  void choice(std::string_view name, Enum& v, const FieldMeta&) {
+    std::vector<std::pair<std::string, Enum>> names;
+    for (const auto& [text, value] : EnumNames<Enum>::kNames) names.emplace_back(std::string(text), value);
+    add(name, [&v, names] { return std::make_unique<EnumSlot<Enum>>(v, names); });
+  }
+  template <std::size_t N>
+  void numbers(std::string_view name, std::array<double*, N> v, const FieldMeta&) {
+    add(name, [v] { return std::make_unique<NumberListSlot>(std::vector<double*>(v.begin(), v.end())); });
+  }
+  template <std::size_t N>
+  void integers(std::string_view name, std::array<int*, N> v, const FieldMeta&) {
+    add(name, [v] { return std::make_unique<IntListSlot>(std::vector<int*>(v.begin(), v.end())); });
+  }
+  void poles(std::string_view name, std::vector<std::complex<double>>& v, const FieldMeta&) {
+    add(name, [&v] { return std::make_unique<EigenvalueListSlot>(v); });
+  }
+  template <class Item>
+  void list(std::string_view name, std::vector<Item>& v, const FieldMeta&) {
+    add(name, [&v] { return std::make_unique<MapListSlot<Item>>(v); });
+  }
+  template <class Declare>
+  void group(std::string_view name, std::string_view, Declare&& declare) {
+    SlotBuilder children;
+    declare(children);
+    add(name, [fields = std::move(children.fields)] { return std::make_unique<MapSlot>(fields); });
+  }
+  template <class Struct>
+  void group(std::string_view name, Struct& value, std::string_view doc) {
+    group(name, doc, [&value](SlotBuilder& g) { Struct::fields(g, value); });
+  }
+
+ private:
+  void add(std::string_view name, MakeSlot make) { fields.push_back({std::string(name), std::move(make)}); }
+};
+
+template <class Item>
+SlotPtr MapListSlot<Item>::item_slot(Item& item, bool require_all) {
+  SlotBuilder b;
+  Item::fields(b, item);
+  return std::make_unique<MapSlot>(std::move(b.fields), require_all);
 }
-MakeSlot range(double& lo, double& hi) {
-  return [&lo, &hi] { return std::make_unique<NumberListSlot>(std::vector<double*>{&lo, &hi}); };
-}
-MakeSlot map(std::vector<Field> fields) {
-  return [fields = std::move(fields)] { return std::make_unique<MapSlot>(fields); };
+
+template <class Item>
+std::string MapListSlot<Item>::key_names() {
+  Item item;
+  SlotBuilder b;
+  Item::fields(b, item);
+  std::string names;
+  for (std::size_t i = 0; i < b.fields.size(); ++i)
+    names += (i == 0 ? "" : i + 1 == b.fields.size() ? " and " : ", ") + b.fields[i].name;
+  return names;
 }
 
 SlotPtr root_slot(Scenario& s) {
-  VehicleParams& v = s.vehicle;
-  ControllerConfig& c = s.controller;
-  Weights& w = c.weights;
-  return std::make_unique<MapSlot>(std::vector<Field>{
-      {"name", [&s] { return std::make_unique<StringSlot>(s.name); }},
-      {"seed", [&s] { return std::make_unique<IntegerSlot<std::uint64_t>>(s.seed); }},
-      {"duration", number(s.duration)},
-      {"gravity", number(s.gravity)},
-      {"vehicle", map({{"mass", number(v.mass)},
-                       {"arm_length", number(v.arm_length)},
-                       {"inertia", vector3(v.inertia)},
-                       {"yaw_moment_coefficient", number(v.yaw_moment_coefficient)},
-                       {"radius", number(v.radius)}})},
-      {"start", map({{"position", vector3(s.start_position)}})},
-      {"goal", map({{"position", vector3(s.goal_position)}, {"tolerance", number(s.goal_tolerance)}})},
-      {"obstacles", [&s] { return std::make_unique<ObstacleListSlot>(s.obstacles); }},
-      {"wind", map({{"acceleration", vector3(s.wind_acceleration)}})},
-      {"noise", map({{"position_std", number(s.noise_position_std)}, {"other_std", number(s.noise_other_std)}})},
-      {"plant", map({{"substeps", integer(s.plant_substeps)}})},
-      {"controller",
-       map({{"dt", number(c.dt)},
-            {"discretization",
-             [&c] {
-               return std::make_unique<EnumSlot<Discretization>>(
-                   c.discretization, std::vector<std::pair<std::string, Discretization>>{
-                                         {"euler", Discretization::kEuler}, {"zoh", Discretization::kZoh}});
-             }},
-            {"solver",
-             [&c] {
-               return std::make_unique<EnumSlot<SolverKind>>(
-                   c.solver, std::vector<std::pair<std::string, SolverKind>>{
-                                 {"ipopt", SolverKind::kIpopt}, {"riccati", SolverKind::kRiccati}});
-             }},
-            {"stage1", map({{"horizon", integer(c.stage1_horizon)}})},
-            {"stage2", map({{"horizon", integer(c.stage2_horizon)},
-                            {"terminal_level", number(c.stage2_terminal_level)}})},
-            {"weights", map({{"position_xy", number(w.position_xy)},
-                             {"position_z", number(w.position_z)},
-                             {"velocity", number(w.velocity)},
-                             {"angle", number(w.angle)},
-                             {"angular_rate", number(w.angular_rate)},
-                             {"input", number(w.input)}})},
-            {"max_tilt", number(c.max_tilt)},
-            {"obstacle_margin", number(c.obstacle_margin)},
-            {"random_tilt", number(c.random_tilt)},
-            {"soft_penalty", number(c.soft_penalty)},
-            {"stage2_switch_margin", number(c.stage2_switch_margin)},
-            {"max_iterations", integer(c.max_iterations)},
-            {"tilt_compensation",
-             [&c] {
-               return std::make_unique<EnumSlot<bool>>(
-                   c.tilt_compensation, std::vector<std::pair<std::string, bool>>{{"true", true}, {"false", false}});
-             }},
-            {"fault_injection",
-             map({{"fraction", number(c.fault_injection.fraction)},
-                  {"mode",
-                   [&c] {
-                     return std::make_unique<EnumSlot<FaultMode>>(
-                         c.fault_injection.mode, std::vector<std::pair<std::string, FaultMode>>{
-                                                     {"fail", FaultMode::kFail},
-                                                     {"nan", FaultMode::kNan},
-                                                     {"wrong_size", FaultMode::kWrongSize},
-                                                     {"mixed", FaultMode::kMixed}});
-                   }}})}})},
-      {"observer",
-       map({{"eigenvalues", [&s] { return std::make_unique<EigenvalueListSlot>(s.observer.eigenvalues); }},
-            {"design",
-             [&s] {
-               return std::make_unique<EnumSlot<ObserverDesignMethod>>(
-                   s.observer.design, std::vector<std::pair<std::string, ObserverDesignMethod>>{
-                                          {"place", ObserverDesignMethod::kPlace},
-                                          {"decoupled", ObserverDesignMethod::kDecoupled}});
-             }}})},
-      {"forest",
-       map({{"enabled",
-             [&f = s.forest] {
-               return std::make_unique<EnumSlot<bool>>(
-                   f.enabled, std::vector<std::pair<std::string, bool>>{{"true", true}, {"false", false}});
-             }},
-            {"count", [&f = s.forest] { return std::make_unique<IntListSlot>(std::vector<int*>{&f.count_min, &f.count_max}); }},
-            {"radius", range(s.forest.radius_min, s.forest.radius_max)},
-            {"spacing", number(s.forest.spacing)},
-            {"corridor_width", number(s.forest.corridor_width)},
-            {"corridor_segments", integer(s.forest.corridor_segments)},
-            {"corridor_lateral", number(s.forest.corridor_lateral)},
-            {"length", number(s.forest.length)},
-            {"width", number(s.forest.width)},
-            {"goal_y", range(s.forest.goal_y_min, s.forest.goal_y_max)},
-            {"altitude", number(s.forest.altitude)},
-            {"endpoint_clearance", number(s.forest.endpoint_clearance)},
-            {"wind", range(s.forest.wind_min, s.forest.wind_max)}})},
-  });
+  SlotBuilder b;
+  Scenario::fields(b, s);
+  return std::make_unique<MapSlot>(std::move(b.fields));
 }
 
 // ---- Overrides -------------------------------------------------------------------------------
@@ -628,7 +592,7 @@ void expand_forest(Scenario& s, const std::string& source, Locations& locations)
   const auto enabled = locations.find("forest.enabled");
   const Location at = enabled != locations.end() ? enabled->second : Location{source, 0, 0};
   const forest::ForestLayout f =
-      forest::generate_forest(s.forest, s.seed, s.vehicle.radius + s.controller.obstacle_margin);
+      forest::generate_forest(s.forest, s.seed, obstacles::inflation(s.vehicle.radius, s.controller.obstacle_margin));
   if (!f.complete())
     scenario_detail::fail(
         locations.count("forest.count") ? locations.at("forest.count") : at, "forest.count",
@@ -711,6 +675,14 @@ Scenario load_scenario_file(const std::string& path, const std::vector<std::stri
 }
 
 KeyLocation KeyLocations::locate(std::string key_path) const {
+  // The key itself, else a key below it that was set (controller.weights.input for
+  // controller.weights), else its nearest recorded ancestor.
+  if (!key_path.empty()) {
+    const std::string prefix = key_path + ".";
+    if (auto it = entries_.lower_bound(prefix); it != entries_.end() && it->first.compare(0, prefix.size(), prefix) == 0 &&
+                                                 !entries_.count(key_path))
+      return it->second;
+  }
   for (;;) {
     if (auto it = entries_.find(key_path); it != entries_.end()) return it->second;
     if (key_path.empty()) return {source_, 0, 0};

@@ -1,13 +1,13 @@
-// Scenario -> YAML (every key, in the loader's format) and exact equality.
+// Scenario -> YAML (every key, in the loader's format) and exact equality, both walking the one
+// declaration of the keys (Scenario::fields).
+#include <variant>
+
 #include "quadmpc/scenario/loader.hpp"
 #include "scenario/detail.hpp"
 
 namespace quadmpc {
-namespace {
+namespace scenario_detail {
 
-using scenario_detail::format_double;
-
-/// A double-quoted YAML string. Bytes >= 0x80 pass through (the name is UTF-8).
 std::string quoted(const std::string& text) {
   static const char* kHex = "0123456789abcdef";
   std::string out = "\"";
@@ -22,140 +22,133 @@ std::string quoted(const std::string& text) {
   return out + "\"";
 }
 
-std::string list(const Vector3& v) {
-  return std::string("[") + format_double(v[0]) + ", " + format_double(v[1]) + ", " + format_double(v[2]) + "]";
+std::string poles_text(const std::vector<std::complex<double>>& poles) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < poles.size(); ++i) {
+    const std::complex<double> z = poles[i];
+    out += i == 0 ? "" : ", ";
+    out += z.imag() == 0.0 ? format_double(z.real())
+                           : "[" + format_double(z.real()) + ", " + format_double(z.imag()) + "]";
+  }
+  return out + "]";
 }
 
-const char* name_of(Discretization d) { return d == Discretization::kEuler ? "euler" : "zoh"; }
-const char* name_of(SolverKind k) { return k == SolverKind::kIpopt ? "ipopt" : "riccati"; }
+}  // namespace scenario_detail
+
+namespace {
+
+using scenario_detail::flow_list;
+using scenario_detail::format_double;
+
+/// Writes each key as `name: value` in block style (groups indented by two), or, inside a list
+/// item, as a flow map's `name: value, name: value`.
+class YamlWriter {
+ public:
+  YamlWriter(std::string& out, int indent, bool flow = false) : out_(out), indent_(indent), flow_(flow) {}
+
+  void number(std::string_view name, const double& v, const FieldMeta&) { leaf(name, format_double(v)); }
+  void integer(std::string_view name, const int& v, const FieldMeta&) { leaf(name, std::to_string(v)); }
+  void integer(std::string_view name, const std::uint64_t& v, const FieldMeta&) { leaf(name, std::to_string(v)); }
+  void text(std::string_view name, const std::string& v, const FieldMeta&) { leaf(name, scenario_detail::quoted(v)); }
+  template <class Enum>
+  void choice(std::string_view name, const Enum& v, const FieldMeta&) { leaf(name, std::string(enum_name(v))); }
+  template <class T, std::size_t N>
+  void numbers(std::string_view name, const std::array<T*, N>& v, const FieldMeta&) { leaf(name, flow_list(v)); }
+  template <class T, std::size_t N>
+  void integers(std::string_view name, const std::array<T*, N>& v, const FieldMeta&) { leaf(name, flow_list(v)); }
+  void poles(std::string_view name, const std::vector<std::complex<double>>& v, const FieldMeta&) {
+    leaf(name, scenario_detail::poles_text(v));
+  }
+  template <class Item>
+  void list(std::string_view name, const std::vector<Item>& items, const FieldMeta&) {
+    if (items.empty()) return leaf(name, "[]");
+    out_ += pad() + std::string(name) + ":\n";
+    for (const Item& item : items) {
+      out_ += pad() + "  - {";
+      YamlWriter flow(out_, 0, true);
+      Item::fields(flow, item);
+      out_ += "}\n";
+    }
+  }
+  template <class Declare>
+  void group(std::string_view name, std::string_view, Declare&& declare) {
+    out_ += pad() + std::string(name) + ":\n";
+    YamlWriter children(out_, indent_ + 2);
+    declare(children);
+  }
+  template <class Struct>
+  void group(std::string_view name, const Struct& value, std::string_view doc) {
+    group(name, doc, [&value](YamlWriter& g) { Struct::fields(g, value); });
+  }
+
+ private:
+  std::string pad() const { return std::string(static_cast<std::size_t>(indent_), ' '); }
+  void leaf(std::string_view name, const std::string& value) {
+    if (flow_) {
+      out_ += (first_ ? "" : ", ") + std::string(name) + ": " + value;
+      first_ = false;
+    } else {
+      out_ += pad() + std::string(name) + ": " + value + "\n";
+    }
+  }
+  std::string& out_;
+  int indent_;
+  bool flow_;
+  bool first_ = true;
+};
+
+/// Every value of a scenario, in declaration order, as a flat list (list sizes included), so two
+/// scenarios are equal exactly when their lists are: doubles compare with == (so -0 == 0 and
+/// NaN != NaN, as field-by-field comparison would).
+class Flattener {
+ public:
+  using Leaf = std::variant<double, long long, std::uint64_t, std::string>;
+  std::vector<Leaf> leaves;
+
+  void number(std::string_view, const double& v, const FieldMeta&) { leaves.emplace_back(v); }
+  void integer(std::string_view, const int& v, const FieldMeta&) { leaves.emplace_back(static_cast<long long>(v)); }
+  void integer(std::string_view, const std::uint64_t& v, const FieldMeta&) { leaves.emplace_back(v); }
+  void text(std::string_view, const std::string& v, const FieldMeta&) { leaves.emplace_back(v); }
+  template <class Enum>
+  void choice(std::string_view, const Enum& v, const FieldMeta&) { leaves.emplace_back(static_cast<long long>(v)); }
+  template <class T, std::size_t N>
+  void numbers(std::string_view, const std::array<T*, N>& v, const FieldMeta&) {
+    for (T* x : v) leaves.emplace_back(static_cast<double>(*x));
+  }
+  template <class T, std::size_t N>
+  void integers(std::string_view, const std::array<T*, N>& v, const FieldMeta&) {
+    for (T* x : v) leaves.emplace_back(static_cast<long long>(*x));
+  }
+  void poles(std::string_view, const std::vector<std::complex<double>>& v, const FieldMeta&) {
+    leaves.emplace_back(static_cast<long long>(v.size()));
+    for (const auto& z : v) leaves.emplace_back(z.real()), leaves.emplace_back(z.imag());
+  }
+  template <class Item>
+  void list(std::string_view, const std::vector<Item>& items, const FieldMeta&) {
+    leaves.emplace_back(static_cast<long long>(items.size()));
+    for (const Item& item : items) Item::fields(*this, item);
+  }
+  template <class Declare>
+  void group(std::string_view, std::string_view, Declare&& declare) { declare(*this); }
+  template <class Struct>
+  void group(std::string_view, const Struct& value, std::string_view) { Struct::fields(*this, value); }
+};
+
+std::vector<Flattener::Leaf> flatten(const Scenario& s) {
+  Flattener f;
+  Scenario::fields(f, s);
+  return std::move(f.leaves);
+}
 
 }  // namespace
 
 std::string to_yaml(const Scenario& s) {
-  const VehicleParams& v = s.vehicle;
-  const ControllerConfig& c = s.controller;
-  const Weights& w = c.weights;
-  auto num = [](double x) { return format_double(x); };
-  std::string y;
-  y += "# quadmpc scenario, fully resolved (every key; units and meaning in scenarios/README.md).\n";
-  y += "name: " + quoted(s.name) + "\n";
-  y += "seed: " + std::to_string(s.seed) + "\n";
-  y += "duration: " + num(s.duration) + "\n";
-  y += "gravity: " + num(s.gravity) + "\n";
-  y += "vehicle:\n";
-  y += "  mass: " + num(v.mass) + "\n";
-  y += "  arm_length: " + num(v.arm_length) + "\n";
-  y += "  inertia: " + list(v.inertia) + "\n";
-  y += "  yaw_moment_coefficient: " + num(v.yaw_moment_coefficient) + "\n";
-  y += "  radius: " + num(v.radius) + "\n";
-  y += "start:\n  position: " + list(s.start_position) + "\n";
-  y += "goal:\n  position: " + list(s.goal_position) + "\n";
-  y += "  tolerance: " + num(s.goal_tolerance) + "\n";
-  if (s.obstacles.empty()) {
-    y += "obstacles: []\n";
-  } else {
-    y += "obstacles:\n";
-    for (const Cylinder& o : s.obstacles)
-      y += "  - {center: [" + num(o.cx) + ", " + num(o.cy) + "], radius: " + num(o.radius) + "}\n";
-  }
-  y += "wind:\n  acceleration: " + list(s.wind_acceleration) + "\n";
-  y += "noise:\n";
-  y += "  position_std: " + num(s.noise_position_std) + "\n";
-  y += "  other_std: " + num(s.noise_other_std) + "\n";
-  y += "plant:\n  substeps: " + std::to_string(s.plant_substeps) + "\n";
-  y += "controller:\n";
-  y += "  dt: " + num(c.dt) + "\n";
-  y += std::string("  discretization: ") + name_of(c.discretization) + "\n";
-  y += std::string("  solver: ") + name_of(c.solver) + "\n";
-  y += "  stage1:\n    horizon: " + std::to_string(c.stage1_horizon) + "\n";
-  y += "  stage2:\n    horizon: " + std::to_string(c.stage2_horizon) + "\n";
-  y += "    terminal_level: " + num(c.stage2_terminal_level) + "\n";
-  y += "  weights:\n";
-  y += "    position_xy: " + num(w.position_xy) + "\n";
-  y += "    position_z: " + num(w.position_z) + "\n";
-  y += "    velocity: " + num(w.velocity) + "\n";
-  y += "    angle: " + num(w.angle) + "\n";
-  y += "    angular_rate: " + num(w.angular_rate) + "\n";
-  y += "    input: " + num(w.input) + "\n";
-  y += "  max_tilt: " + num(c.max_tilt) + "\n";
-  y += "  obstacle_margin: " + num(c.obstacle_margin) + "\n";
-  y += "  random_tilt: " + num(c.random_tilt) + "\n";
-  y += "  soft_penalty: " + num(c.soft_penalty) + "\n";
-  y += "  stage2_switch_margin: " + num(c.stage2_switch_margin) + "\n";
-  y += "  max_iterations: " + std::to_string(c.max_iterations) + "\n";
-  y += std::string("  tilt_compensation: ") + (c.tilt_compensation ? "true" : "false") + "\n";
-  y += "  fault_injection:\n    fraction: " + num(c.fault_injection.fraction) + "\n";
-  {
-    const char* modes[] = {"fail", "nan", "wrong_size", "mixed"};
-    y += std::string("    mode: ") + modes[static_cast<int>(c.fault_injection.mode)] + "\n";
-  }
-  y += "observer:\n  eigenvalues: [";
-  for (std::size_t i = 0; i < s.observer.eigenvalues.size(); ++i) {
-    const std::complex<double> z = s.observer.eigenvalues[i];
-    y += i == 0 ? "" : ", ";
-    y += z.imag() == 0.0 ? num(z.real()) : std::string("[") + num(z.real()) + ", " + num(z.imag()) + "]";
-  }
-  y += "]\n";
-  y += std::string("  design: ") + (s.observer.design == ObserverDesignMethod::kPlace ? "place" : "decoupled") + "\n";
-  const ForestConfig& f = s.forest;
-  auto range = [&](double lo, double hi) { return "[" + num(lo) + ", " + num(hi) + "]"; };
-  y += "forest:\n";
-  y += std::string("  enabled: ") + (f.enabled ? "true" : "false") + "\n";
-  y += "  count: [" + std::to_string(f.count_min) + ", " + std::to_string(f.count_max) + "]\n";
-  y += "  radius: " + range(f.radius_min, f.radius_max) + "\n";
-  y += "  spacing: " + num(f.spacing) + "\n";
-  y += "  corridor_width: " + num(f.corridor_width) + "\n";
-  y += "  corridor_segments: " + std::to_string(f.corridor_segments) + "\n";
-  y += "  corridor_lateral: " + num(f.corridor_lateral) + "\n";
-  y += "  length: " + num(f.length) + "\n";
-  y += "  width: " + num(f.width) + "\n";
-  y += "  goal_y: " + range(f.goal_y_min, f.goal_y_max) + "\n";
-  y += "  altitude: " + num(f.altitude) + "\n";
-  y += "  endpoint_clearance: " + num(f.endpoint_clearance) + "\n";
-  y += "  wind: " + range(f.wind_min, f.wind_max) + "\n";
+  std::string y = "# quadmpc scenario, fully resolved (every key; units and meaning in scenarios/README.md).\n";
+  YamlWriter writer(y, 0);
+  Scenario::fields(writer, s);
   return y;
 }
 
-bool operator==(const Scenario& a, const Scenario& b) {
-  const auto same_vehicle = [](const VehicleParams& x, const VehicleParams& y) {
-    return x.mass == y.mass && x.arm_length == y.arm_length && x.inertia == y.inertia &&
-           x.yaw_moment_coefficient == y.yaw_moment_coefficient && x.radius == y.radius;
-  };
-  const auto same_obstacles = [](const std::vector<Cylinder>& x, const std::vector<Cylinder>& y) {
-    if (x.size() != y.size()) return false;
-    for (std::size_t i = 0; i < x.size(); ++i)
-      if (x[i].cx != y[i].cx || x[i].cy != y[i].cy || x[i].radius != y[i].radius) return false;
-    return true;
-  };
-  const auto same_weights = [](const Weights& x, const Weights& y) {
-    return x.position_xy == y.position_xy && x.position_z == y.position_z && x.velocity == y.velocity &&
-           x.angle == y.angle && x.angular_rate == y.angular_rate && x.input == y.input;
-  };
-  const auto same_controller = [&](const ControllerConfig& x, const ControllerConfig& y) {
-    return x.dt == y.dt && x.discretization == y.discretization && x.solver == y.solver &&
-           x.stage1_horizon == y.stage1_horizon && x.stage2_horizon == y.stage2_horizon &&
-           x.stage2_terminal_level == y.stage2_terminal_level && same_weights(x.weights, y.weights) &&
-           x.max_tilt == y.max_tilt && x.obstacle_margin == y.obstacle_margin &&
-           x.random_tilt == y.random_tilt && x.soft_penalty == y.soft_penalty &&
-           x.stage2_switch_margin == y.stage2_switch_margin && x.max_iterations == y.max_iterations &&
-           x.tilt_compensation == y.tilt_compensation &&
-           x.fault_injection.fraction == y.fault_injection.fraction && x.fault_injection.mode == y.fault_injection.mode;
-  };
-  const auto same_forest = [](const ForestConfig& x, const ForestConfig& y) {
-    return x.enabled == y.enabled && x.count_min == y.count_min && x.count_max == y.count_max &&
-           x.radius_min == y.radius_min && x.radius_max == y.radius_max && x.spacing == y.spacing &&
-           x.corridor_width == y.corridor_width && x.corridor_segments == y.corridor_segments &&
-           x.corridor_lateral == y.corridor_lateral && x.length == y.length && x.width == y.width &&
-           x.goal_y_min == y.goal_y_min && x.goal_y_max == y.goal_y_max && x.altitude == y.altitude &&
-           x.endpoint_clearance == y.endpoint_clearance && x.wind_min == y.wind_min && x.wind_max == y.wind_max;
-  };
-  return same_forest(a.forest, b.forest) && a.name == b.name && a.seed == b.seed && a.duration == b.duration && a.gravity == b.gravity &&
-         same_vehicle(a.vehicle, b.vehicle) && a.start_position == b.start_position &&
-         a.goal_position == b.goal_position && a.goal_tolerance == b.goal_tolerance &&
-         same_obstacles(a.obstacles, b.obstacles) && a.wind_acceleration == b.wind_acceleration &&
-         a.noise_position_std == b.noise_position_std && a.noise_other_std == b.noise_other_std &&
-         a.plant_substeps == b.plant_substeps && same_controller(a.controller, b.controller) &&
-         a.observer.eigenvalues == b.observer.eigenvalues && a.observer.design == b.observer.design;
-}
+bool operator==(const Scenario& a, const Scenario& b) { return flatten(a) == flatten(b); }
 
 }  // namespace quadmpc

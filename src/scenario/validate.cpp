@@ -87,9 +87,10 @@ class Checker {
       fail(path, "out of range (expected " + std::to_string(lo) + " to " + std::to_string(hi) +
                      ", got " + std::to_string(x) + ")");
   }
-  void horizon(const std::string& path, int n) const {
-    if (n <= 0) fail(path, "empty horizon (expected 1 to 200 steps, got " + std::to_string(n) + ")");
-    if (n > 200) fail(path, "out of range (expected 1 to 200 steps, got " + std::to_string(n) + ")");
+  void horizon(const std::string& path, int n, int max) const {
+    const std::string range = "1 to " + std::to_string(max) + " steps";
+    if (n <= 0) fail(path, "empty horizon (expected " + range + ", got " + std::to_string(n) + ")");
+    if (n > max) fail(path, "out of range (expected " + range + ", got " + std::to_string(n) + ")");
   }
 
   /// The start or goal must lie outside every inflated cylinder (x-y distance from the centre
@@ -98,7 +99,7 @@ class Checker {
                          const Vector3& p) const {
     for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
       const Cylinder& c = s.obstacles[i];
-      const double inflated = c.radius + s.vehicle.radius + s.controller.obstacle_margin;
+      const double inflated = c.radius + obstacles::inflation(s.vehicle.radius, s.controller.obstacle_margin);
       const double distance = std::hypot(p.x() - c.cx, p.y() - c.cy);
       if (!(distance < inflated)) continue;
       const std::string obstacle_path = "obstacles." + std::to_string(i);
@@ -125,31 +126,93 @@ class Checker {
   const Locations& locations_;
 };
 
-/// forest.*: finite values, ordered ranges, at most kMaxObstacles cylinders.
+/// Checks each key's own constraint (FieldMeta::check, list sizes) as the declaration states it,
+/// in declaration order; `skip` names a top-level key left out (checked on its own first).
+class FieldChecker {
+ public:
+  FieldChecker(const Checker& check, std::string prefix, std::string_view skip = "")
+      : check_(check), prefix_(std::move(prefix)), skip_(skip) {}
+
+  void number(std::string_view name, const double& v, const FieldMeta& m) { value(path(name), v, m); }
+  void integer(std::string_view name, const int& v, const FieldMeta& m) { integer_value(path(name), v, m); }
+  void integer(std::string_view, const std::uint64_t&, const FieldMeta&) {}  // every value is valid
+  void text(std::string_view, const std::string&, const FieldMeta&) {}        // the name: checked below
+  template <class Enum>
+  void choice(std::string_view, const Enum&, const FieldMeta&) {}             // decoded from its names
+  template <class T, std::size_t N>
+  void numbers(std::string_view name, const std::array<T*, N>& v, const FieldMeta& m) {
+    for (std::size_t i = 0; i < N; ++i) value(path(name) + "." + std::to_string(i), *v[i], m);
+  }
+  template <class T, std::size_t N>
+  void integers(std::string_view name, const std::array<T*, N>& v, const FieldMeta& m) {
+    for (std::size_t i = 0; i < N; ++i) integer_value(path(name) + "." + std::to_string(i), *v[i], m);
+  }
+  void poles(std::string_view name, const std::vector<std::complex<double>>& v, const FieldMeta& m) {
+    if (m.items != 0 && v.size() != m.items)
+      check_.fail(path(name), "wrong number of " + std::string(name) + " (expected " + std::to_string(m.items) +
+                                  ", got " + std::to_string(v.size()) + ")");
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      check_.finite(path(name) + "." + std::to_string(i), v[i].real());
+      check_.finite(path(name) + "." + std::to_string(i), v[i].imag());
+    }
+  }
+  template <class Item>
+  void list(std::string_view name, const std::vector<Item>& items, const FieldMeta& m) {
+    if (m.max_items != 0 && items.size() > m.max_items)
+      check_.fail(path(name), "too many " + std::string(name) + " (expected at most " +
+                                  std::to_string(m.max_items) + ", got " + std::to_string(items.size()) + ")");
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      FieldChecker item(check_, path(name) + "." + std::to_string(i));
+      Item::fields(item, items[i]);
+    }
+  }
+  template <class Declare>
+  void group(std::string_view name, std::string_view, Declare&& declare) {
+    if (prefix_.empty() && name == skip_) return;
+    FieldChecker children(check_, path(name));
+    declare(children);
+  }
+  template <class Struct>
+  void group(std::string_view name, const Struct& value, std::string_view doc) {
+    group(name, doc, [&value](FieldChecker& g) { Struct::fields(g, value); });
+  }
+
+ private:
+  std::string path(std::string_view name) const {
+    return prefix_.empty() ? std::string(name) : prefix_ + "." + std::string(name);
+  }
+  static std::string unit_text(const FieldMeta& m) { return m.unit == "-" ? "" : " " + std::string(m.unit); }
+
+  void value(const std::string& p, double x, const FieldMeta& m) const {
+    switch (m.check.kind) {
+      case Check::Kind::kPositive: return check_.positive(p, x, unit_text(m));
+      case Check::Kind::kNonNegative: return check_.non_negative(p, x, unit_text(m));
+      case Check::Kind::kInterval: return check_.interval(p, x, m.check.lo, m.check.hi, m.check.left_open, unit_text(m));
+      default: return check_.finite(p, x);
+    }
+  }
+  void integer_value(const std::string& p, int x, const FieldMeta& m) const {
+    const auto lo = static_cast<long long>(m.check.lo), hi = static_cast<long long>(m.check.hi);
+    if (m.check.kind == Check::Kind::kRange) check_.integer(p, x, lo, hi);
+    if (m.check.kind == Check::Kind::kHorizon) check_.horizon(p, x, static_cast<int>(hi));
+  }
+
+  const Checker& check_;
+  std::string prefix_;
+  std::string_view skip_;
+};
+
+/// forest.*: each key's own constraint, then the order of the [min, max] pairs.
 void check_forest(const ForestConfig& f, const Checker& check) {
-  const int max_count = static_cast<int>(kMaxObstacles);
-  check.integer("forest.count.0", f.count_min, 0, max_count);
-  check.integer("forest.count.1", f.count_max, f.count_min, max_count);
-  check.positive("forest.radius.0", f.radius_min, " m");
-  check.finite("forest.radius.1", f.radius_max);
+  FieldChecker fields(check, "forest");
+  ForestConfig::fields(fields, f);
+  check.integer("forest.count.1", f.count_max, f.count_min, static_cast<long long>(obstacles::kMaxObstacles));
   if (!(f.radius_max >= f.radius_min))
     check.fail("forest.radius.1", "out of range (expected >= forest.radius.0 = " + format_double(f.radius_min) +
                                       " m, got " + format_double(f.radius_max) + ")");
-  check.non_negative("forest.spacing", f.spacing, " m");
-  check.non_negative("forest.corridor_width", f.corridor_width, " m");
-  check.integer("forest.corridor_segments", f.corridor_segments, 1, 100);
-  check.non_negative("forest.corridor_lateral", f.corridor_lateral, " m");
-  check.positive("forest.length", f.length, " m");
-  check.positive("forest.width", f.width, " m");
-  check.finite("forest.goal_y.0", f.goal_y_min);
-  check.finite("forest.goal_y.1", f.goal_y_max);
   if (!(f.goal_y_max >= f.goal_y_min))
     check.fail("forest.goal_y.1", "out of range (expected >= forest.goal_y.0 = " + format_double(f.goal_y_min) +
                                       " m, got " + format_double(f.goal_y_max) + ")");
-  check.finite("forest.altitude", f.altitude);
-  check.non_negative("forest.endpoint_clearance", f.endpoint_clearance, " m");
-  check.non_negative("forest.wind.0", f.wind_min, " m/s^2");
-  check.finite("forest.wind.1", f.wind_max);
   if (!(f.wind_max >= f.wind_min))
     check.fail("forest.wind.1", "out of range (expected >= forest.wind.0 = " + format_double(f.wind_min) +
                                     " m/s^2, got " + format_double(f.wind_max) + ")");
@@ -170,63 +233,20 @@ void validate_located(const Scenario& s, const std::string& source, const Locati
     if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
       check.fail("name", "control character in name (expected a one-line printable name, got \"" +
                              sanitize(s.name) + "\")");
-  check.positive("duration", s.duration, " s");
-  check.positive("gravity", s.gravity, " m/s^2");
+  FieldChecker fields(check, "", "forest");
+  Scenario::fields(fields, s);
 
-  check.positive("vehicle.mass", s.vehicle.mass, " kg");
-  check.positive("vehicle.arm_length", s.vehicle.arm_length, " m");
-  for (int i = 0; i < 3; ++i)
-    check.positive("vehicle.inertia." + std::to_string(i), s.vehicle.inertia[i], " kg m^2");
-  check.non_negative("vehicle.yaw_moment_coefficient", s.vehicle.yaw_moment_coefficient, " m");
-  check.non_negative("vehicle.radius", s.vehicle.radius, " m");
-
-  check.finite("start.position", s.start_position);
-  check.finite("goal.position", s.goal_position);
-  check.positive("goal.tolerance", s.goal_tolerance, " m");
-
-  if (s.obstacles.size() > kMaxObstacles)
-    check.fail("obstacles", "too many obstacles (expected at most " + std::to_string(kMaxObstacles) +
-                                ", got " + std::to_string(s.obstacles.size()) + ")");
-  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
-    const std::string path = "obstacles." + std::to_string(i);
-    check.finite(path + ".center.0", s.obstacles[i].cx);
-    check.finite(path + ".center.1", s.obstacles[i].cy);
-    check.positive(path + ".radius", s.obstacles[i].radius, " m");
+  // The number of control steps, at the key the user set (duration first).
+  if (!(s.control_steps() <= static_cast<double>(kMaxControlSteps))) {
+    const std::string key = check.located("duration") || !check.located("controller.dt") ? "duration" : "controller.dt";
+    check.fail(key, "too many control steps (expected duration / controller.dt <= " + std::to_string(kMaxControlSteps) +
+                        " steps, got " + format_double(s.duration) + " s / " + format_double(s.controller.dt) +
+                        " s = " + short_number(s.control_steps()) + " steps)");
   }
 
-  check.finite("wind.acceleration", s.wind_acceleration);
-  check.non_negative("noise.position_std", s.noise_position_std, " m");
-  check.non_negative("noise.other_std", s.noise_other_std);
-  check.integer("plant.substeps", s.plant_substeps, 1, 1000);
-
-  const ControllerConfig& c = s.controller;
-  check.interval("controller.dt", c.dt, 0.0, 1.0, true, " s");
-  check.horizon("controller.stage1.horizon", c.stage1_horizon);
-  check.horizon("controller.stage2.horizon", c.stage2_horizon);
-  check.positive("controller.stage2.terminal_level", c.stage2_terminal_level);
-  check.non_negative("controller.weights.position_xy", c.weights.position_xy);
-  check.non_negative("controller.weights.position_z", c.weights.position_z);
-  check.non_negative("controller.weights.velocity", c.weights.velocity);
-  check.non_negative("controller.weights.angle", c.weights.angle);
-  check.non_negative("controller.weights.angular_rate", c.weights.angular_rate);
-  check.positive("controller.weights.input", c.weights.input);
-  check.interval("controller.max_tilt", c.max_tilt, 0.0, 1.2, true, " rad");
-  check.non_negative("controller.obstacle_margin", c.obstacle_margin, " m");
-  check.interval("controller.random_tilt", c.random_tilt, 0.0, 0.5, false, " rad");
-  check.positive("controller.soft_penalty", c.soft_penalty);
-  check.non_negative("controller.stage2_switch_margin", c.stage2_switch_margin, " m");
-  check.integer("controller.max_iterations", c.max_iterations, 1, 10000);
-  check.interval("controller.fault_injection.fraction", c.fault_injection.fraction, 0.0, 1.0, false, "");
-
   const auto& eigenvalues = s.observer.eigenvalues;
-  if (eigenvalues.size() != kEigenvalueCount)
-    check.fail("observer.eigenvalues", "wrong number of eigenvalues (expected " +
-                                           std::to_string(kEigenvalueCount) + ", got " +
-                                           std::to_string(eigenvalues.size()) + ")");
   for (std::size_t i = 0; i < eigenvalues.size(); ++i) {
     const std::string path = "observer.eigenvalues." + std::to_string(i);
-    check.finite(path, eigenvalues[i].real());
-    check.finite(path, eigenvalues[i].imag());
     if (!(std::abs(eigenvalues[i]) < 1.0))
       check.fail(path, "eigenvalue outside the unit circle (expected |lambda| < 1, got |" +
                            eigenvalue_text(eigenvalues[i]) + "| = " +

@@ -112,7 +112,7 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
   const auto wall_start = std::chrono::steady_clock::now();
   const auto& cfg = s.controller;
   const double dt = cfg.dt;
-  const int steps = static_cast<int>(std::floor(s.duration / dt + 1e-9));
+  const int steps = static_cast<int>(s.control_steps());
 
   // Controller pieces.
   const mpc::MpcModel mm = mpc_model(design, cfg);

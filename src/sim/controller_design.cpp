@@ -41,8 +41,17 @@ ControllerDesign design_controller(const Scenario& s, const KeyLocations& where)
   d.controllability_rank = design::controllability_rank(d.discrete.A, d.discrete.B);
 
   d.dare = design::solve_dare(d.discrete.A, d.discrete.B, d.Q, d.R);
-  if (!d.dare.ok)
+  if (!d.dare.ok) {
+    // Whose fault: if the default weights fail on this model too, the model is (its period: the
+    // hover model is controllable for any valid vehicle, but a very short period makes the DARE
+    // numerically singular); otherwise these weights are.
+    const design::DareResult reference = design::solve_dare(d.discrete.A, d.discrete.B, state_weight(Weights{}),
+                                                            input_weight(Weights{}));
+    if (!reference.ok)
+      throw where.error("controller.dt", "no stabilising Riccati solution at this control period, even with the "
+                                         "default weights (" + d.dare.error + ")");
     throw where.error("controller.weights", "no stabilising Riccati solution for these weights (" + d.dare.error + ")");
+  }
 
   d.observer = observer::design_observer(d.discrete, s.observer.eigenvalues, s.observer.design);
   if (!d.observer.ok)
@@ -55,7 +64,7 @@ ControllerDesign design_controller(const Scenario& s, const KeyLocations& where)
   d.x_ub = StateVector::Constant(ocp::kInf);
   d.x_lb(state_index::kPhi) = d.x_lb(state_index::kTheta) = -c.max_tilt;
   d.x_ub(state_index::kPhi) = d.x_ub(state_index::kTheta) = c.max_tilt;
-  d.inflation = s.vehicle.radius + c.obstacle_margin;
+  d.inflation = obstacles::inflation(s.vehicle.radius, c.obstacle_margin);
 
   StateVector s_r = StateVector::Zero();
   s_r.head<3>() = s.goal_position;

@@ -8,7 +8,7 @@
 namespace quadmpc::sim {
 
 std::vector<RecordedQp> record_qps(const Scenario& s, const ControllerDesign& design, int count) {
-  const int steps = static_cast<int>(std::floor(s.duration / s.controller.dt + 1e-9));
+  const int steps = static_cast<int>(s.control_steps());
   count = std::max(1, std::min(count, steps));
   // Steps to keep: round(i (steps - 1) / (count - 1)), i = 0..count-1 (distinct for count <= steps).
   std::vector<int> wanted(static_cast<std::size_t>(count), 0);

@@ -197,3 +197,57 @@ TEST(Cli, BenchPrintsFiguresForEveryBackendAndRejectsBadInput) {
             "--horizons:0:0: horizon 500: controller.stage1.horizon: out of range (expected 1 to 200 "
             "steps, got 500)\n");
 }
+
+namespace {
+
+/// Exit 2, exactly one line on stderr that contains `expected`, nothing on stdout.
+void expect_one_line_error(const Result& r, const std::string& expected) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+TEST(Cli, OutNamingAnExistingFileOrAnUncreatableFolderIsBadInput) {
+  const fs::path file = work_dir() / "a_file";
+  fs::create_directories(work_dir());
+  std::ofstream(file) << "keep me\n";
+  expect_one_line_error(run("run --quiet --out " + file.string()),
+                        "--out:0:0: cannot write the run into '" + file.string() + "' (expected a folder");
+  std::ifstream in(file);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "keep me\n");  // untouched
+  const fs::path below_file = file / "run";
+  expect_one_line_error(run("run --quiet --out " + below_file.string()),
+                        "--out:0:0: cannot create the output folder '" + below_file.string() + "'");
+}
+
+TEST(Cli, TooManyControlStepsAreReportedAtTheKeyTheUserSet) {
+  const fs::path out = fresh_dir("too_many_steps");
+  expect_one_line_error(run("run --quiet --set duration=1e9 --out " + out.string()),
+                        "--set:1:10: duration: too many control steps (expected duration / controller.dt <= 1000000");
+  expect_one_line_error(run("run --quiet --set controller.dt=1e-9 --out " + out.string()),
+                        "--set:1:15: controller.dt: too many control steps");
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, ADesignFailureIsLocatedAtTheKeyThatCausedIt) {
+  // A period so short that the DARE is singular whatever the weights: the period's fault.
+  expect_one_line_error(run("analyze --set duration=0.005 --set controller.dt=1e-8"),
+                        "--set:2:15: controller.dt: no stabilising Riccati solution at this control period");
+  // Weights that break the DARE on a sound model: located at the weight the user set.
+  expect_one_line_error(run("analyze --set controller.weights.input=1e-300"),
+                        "--set:1:26: controller.weights: no stabilising Riccati solution for these weights");
+}
+
+TEST(Cli, SchemaPrintsTheJsonSchemaAndTheKeyTable) {
+  const Result json = run("schema");
+  EXPECT_EQ(json.status, 0) << json.err;
+  const auto schema = nlohmann::json::parse(json.out);
+  EXPECT_EQ(schema.at("$schema"), "https://json-schema.org/draft/2020-12/schema");
+  const Result md = run("schema --markdown");
+  EXPECT_EQ(md.status, 0) << md.err;
+  EXPECT_EQ(md.out.rfind("| key | type | unit | default | constraint | meaning |\n", 0), 0u);
+  EXPECT_NE(md.out.find("| `controller.dt` | number | s | `0.1` | in (0, 1] |"), std::string::npos);
+}
+
+}  // namespace

@@ -132,7 +132,7 @@ const std::vector<BadInput> kBadInputs = {
   {"ZeroIterations", "controller:\n  max_iterations: 0\n", {},
    "bad.yaml:2:19: controller.max_iterations: out of range (expected 1 to 10000, got 0)"},
   {"ZeroInputWeight", "controller:\n  weights: {input: 0}\n", {},
-   "bad.yaml:2:20: controller.weights.input: out of range (expected > 0, got 0)"},
+   "bad.yaml:2:20: controller.weights.input: out of range (expected > 0 1/N^2, got 0)"},
   {"EmptyName", "name: \"\"\n", {},
    "bad.yaml:1:7: name: empty name (expected a non-empty string, got \"\")"},
   {"MultiLineName", "name: \"a\\nb\"\n", {},

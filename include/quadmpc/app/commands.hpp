@@ -35,6 +35,9 @@ std::filesystem::path fresh_output_dir(const std::string& scenario_name);
 
 /// Writes log.csv, summary.json and scenario.resolved.yaml into dir (created if needed), each
 /// atomically.
+/// Makes `dir` ready to hold a run's files, creating it if needed; bad input (an InputError at
+/// --out naming the path and why) when it is an existing file or cannot be created.
+void prepare_output_dir(const std::filesystem::path& dir);
 void write_run(const std::filesystem::path& dir, const Scenario& s, const sim::RunResult& r);
 
 }  // namespace quadmpc::app

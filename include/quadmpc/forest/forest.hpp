@@ -13,7 +13,7 @@
 
 #include "quadmpc/common/types.hpp"
 #include "quadmpc/forest/forest_config.hpp"
-#include "quadmpc/scenario/scenario.hpp"
+#include "quadmpc/obstacles/cylinder.hpp"
 
 namespace quadmpc::forest {
 

@@ -3,7 +3,7 @@
 // s = [x, y, z, vx, vy, vz, phi, theta, phidot, thetadot] and u = F - m g/4, then discretized.
 #include "quadmpc/common/types.hpp"
 #include "quadmpc/plant/quadrotor.hpp"
-#include "quadmpc/scenario/scenario.hpp"
+#include "quadmpc/model/discretization.hpp"
 
 namespace quadmpc::model {
 

@@ -14,7 +14,7 @@
 
 #include "quadmpc/common/types.hpp"
 #include "quadmpc/model/linear_model.hpp"
-#include "quadmpc/scenario/scenario.hpp"
+#include "quadmpc/observer/observer_config.hpp"
 
 namespace quadmpc::observer {
 

@@ -9,7 +9,7 @@
 
 #include "quadmpc/common/random.hpp"
 #include "quadmpc/obstacles/free_region.hpp"
-#include "quadmpc/scenario/scenario.hpp"
+#include "quadmpc/obstacles/cylinder.hpp"
 
 namespace quadmpc::obstacles {
 

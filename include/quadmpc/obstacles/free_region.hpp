@@ -6,10 +6,12 @@
 
 #include <Eigen/Core>
 
+#include "quadmpc/obstacles/cylinder.hpp"
+
 namespace quadmpc::obstacles {
 
 /// Maximum number of halfplanes (one per obstacle) a FreeRegion holds.
-inline constexpr int kMaxHalfplanes = 40;
+inline constexpr int kMaxHalfplanes = static_cast<int>(kMaxObstacles);
 
 /// The halfplane normal' p_W >= offset on the horizontal position p_W = (x, y) [m].
 struct Halfplane {

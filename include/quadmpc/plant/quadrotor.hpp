@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "quadmpc/common/types.hpp"
-#include "quadmpc/scenario/scenario.hpp"
+#include "quadmpc/plant/vehicle.hpp"
 
 namespace quadmpc::plant {
 

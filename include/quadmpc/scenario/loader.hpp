@@ -38,8 +38,8 @@ struct KeyLocation {
 };
 
 /// Positions of every key of a loaded scenario, for errors found after loading (e.g. a terminal
-/// level above the computed c_max). locate() falls back to the nearest recorded ancestor key,
-/// then to the source with line 0.
+/// level above the computed c_max). locate() falls back to the first recorded key below, then
+/// to the nearest recorded ancestor key, then to the source with line 0.
 class KeyLocations {
  public:
   KeyLocations() = default;

@@ -1,90 +1,27 @@
 #pragma once
-// One simulation run, as plain structs with defaults and units (scenarios/README.md documents
-// every key). The defaults reproduce the paper's undisturbed setup.
-#include <complex>
+// One simulation run: the components' config structs aggregated, with the keys that belong to no
+// single component. Every key is declared once, in the `fields` of the struct that owns it
+// (common/fields.hpp); that declaration drives the loader, the resolved YAML, equality, the
+// validation of one-field constraints, `quadmpc schema` and the key table of scenarios/README.md.
+// The defaults reproduce the paper's undisturbed setup.
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "quadmpc/common/fields.hpp"
 #include "quadmpc/common/types.hpp"
 #include "quadmpc/forest/forest_config.hpp"
+#include "quadmpc/mpc/controller_config.hpp"
+#include "quadmpc/observer/observer_config.hpp"
+#include "quadmpc/obstacles/cylinder.hpp"
+#include "quadmpc/plant/vehicle.hpp"
 
 namespace quadmpc {
 
-/// Physical parameters of the "+" quadrotor. Defaults: Luukkonen (2011), "Modelling and
-/// control of quadcopter" (m, l, I); yaw_moment_coefficient = b/k = 1.140e-7/2.980e-6.
-struct VehicleParams {
-  double mass = 0.468;                      ///< [kg]
-  double arm_length = 0.225;                ///< L [m], rotor to centre
-  Vector3 inertia{4.856e-3, 4.856e-3, 8.801e-3};  ///< Ixx, Iyy, Izz [kg m^2]
-  double yaw_moment_coefficient = 0.0383;   ///< kappa [m]: yaw torque = kappa (F1-F2+F3-F4)
-  double radius = 0.3;                      ///< [m] horizontal radius that must clear obstacles
-};
-
-/// Vertical cylinder obstacle, infinite in z.
-struct Cylinder {
-  double cx = 0.0, cy = 0.0;  ///< centre [m]
-  double radius = 0.0;        ///< [m]
-};
-
-enum class Discretization { kEuler, kZoh };
-enum class SolverKind { kIpopt, kRiccati };
-
-/// The paper's weights, shaped so the x-y sweep is one key (controller.weights.position_xy).
-/// Q = diag(xy, xy, z, v, v, v, angle, angle, rate, rate), R = input * I4.
-struct Weights {
-  double position_xy = 1.0;   ///< [1/m^2]
-  double position_z = 1.0;    ///< [1/m^2]
-  double velocity = 1.0;      ///< [s^2/m^2]
-  double angle = 1.0;         ///< [1/rad^2] roll, pitch
-  double angular_rate = 1.0;  ///< [s^2/rad^2] roll, pitch rates
-  double input = 0.02;        ///< [1/N^2] rotor force deviation
-};
-
-/// Test aid: make a fraction of the QP solves fail or return garbage (controller.fault_injection).
-enum class FaultMode {
-  kFail,       ///< status numerical_error, no solution
-  kNan,        ///< status solved, but the first input is NaN
-  kWrongSize,  ///< status solved, but the plan is one step short
-  kMixed,      ///< one of the three above, drawn per fault
-};
-struct FaultInjectionConfig {
-  double fraction = 0.0;  ///< share of solves to corrupt, in [0, 1]
-  FaultMode mode = FaultMode::kMixed;
-};
-
-struct ControllerConfig {
-  double dt = 0.1;                                      ///< control period [s]
-  Discretization discretization = Discretization::kZoh;  ///< zoh (default) or euler (paper)
-  SolverKind solver = SolverKind::kRiccati;  ///< riccati (default) or ipopt (the reference)
-  int stage1_horizon = 10;           ///< N1, steps
-  int stage2_horizon = 30;           ///< N2, steps
-  double stage2_terminal_level = 0.01;  ///< c in e'Pe <= c (paper: 0.01)
-  Weights weights;
-  double max_tilt = 0.5;             ///< |phi|, |theta| bound [rad]
-  double obstacle_margin = 0.1;      ///< safety margin added to obstacle + vehicle radius [m]
-  double random_tilt = 0.05;         ///< max |angle| of the seeded halfplane tilt [rad]
-  double soft_penalty = 1000.0;      ///< exact L1 penalty on halfplane violation [1/m]
-  double stage2_switch_margin = 0.05;  ///< goal must be inside the region by this much [m]
-  int max_iterations = 100;          ///< solver iteration limit per step
-  /// Divide the hover thrust by cos(phi_hat) cos(theta_hat) so a tilted vehicle still carries its
-  /// weight as the linear model assumes (off in the paper; see README "Model").
-  bool tilt_compensation = false;
-  FaultInjectionConfig fault_injection;  ///< off (fraction 0) unless a test asks for it
-};
-
-/// How the observer gain is chosen among those that place the eigenvalues.
-enum class ObserverDesignMethod {
-  kPlace,      ///< SLICOT SB01BD multi-input placement on the dual (the paper's `place`)
-  kDecoupled,  ///< per-axis structure: the wind estimate corrects from velocity innovations only
-};
-
-struct ObserverConfig {
-  ObserverDesignMethod design = ObserverDesignMethod::kPlace;
-  /// 13 desired eigenvalues of A_aug - L C_aug (paper's values); complex ones in conjugate pairs.
-  std::vector<std::complex<double>> eigenvalues{-0.1, -0.1, -0.1, -0.03, -0.03, -0.03, 0.3,
-                                                0.3,  0.6,  0.6,  -0.05, -0.05, -0.05};
-};
+/// Most control steps one flight may take (duration / controller.dt): a bound the validation
+/// enforces, so a typo in either key is an error rather than a run that never ends.
+inline constexpr long long kMaxControlSteps = 1'000'000;
 
 struct Scenario {
   std::string name = "paper_forest";
@@ -105,6 +42,54 @@ struct Scenario {
   /// Random forest: when enabled, the loader draws obstacles, start, goal and wind from `seed`
   /// and writes them into the fields above (then sets enabled to false; see forest/forest.hpp).
   ForestConfig forest;
+
+  /// Every top-level key, in the order of the resolved YAML (common/fields.hpp).
+  template <class Archive, class Self>
+  static void fields(Archive& a, Self& s) {
+    a.text("name", s.name, {.doc = "run name", .note = "non-empty, one line"});
+    a.integer("seed", s.seed, {.doc = "drives every random draw (noise, halfplane tilts, forests, faults)"});
+    a.number("duration", s.duration, {.unit = "s", .check = Check::positive(), .doc = "simulated time"});
+    a.number("gravity", s.gravity, {.unit = "m/s^2", .check = Check::positive(), .doc = "gravitational acceleration g"});
+    a.group("vehicle", s.vehicle, "the vehicle the controller is designed for and the plant flies");
+    a.group("start", "where the flight starts", [&](auto& g) {
+      g.numbers("position", vector_fields(s.start_position),
+                {.unit = "m", .doc = "initial position (at rest, level)", .note = "outside every inflated obstacle"});
+    });
+    a.group("goal", "where the flight ends", [&](auto& g) {
+      g.numbers("position", vector_fields(s.goal_position),
+                {.unit = "m", .doc = "final goal", .note = "outside every inflated obstacle"});
+      g.number("tolerance", s.goal_tolerance,
+               {.unit = "m", .check = Check::positive(), .doc = "goal reached when the distance to it is below this"});
+    });
+    a.list("obstacles", s.obstacles,
+           {.unit = "m", .doc = "vertical cylinders, infinite in z",
+            .note = "(the OCP's halfplane rows per stage); both keys required in each",
+            .default_note = "(paper.yaml: 6 cylinders)", .max_items = obstacles::kMaxObstacles});
+    a.group("wind", "the disturbance", [&](auto& g) {
+      g.numbers("acceleration", vector_fields(s.wind_acceleration),
+                {.unit = "m/s^2", .doc = "constant wind, as an acceleration of the vehicle"});
+    });
+    a.group("noise", "measurement noise", [&](auto& g) {
+      g.number("position_std", s.noise_position_std,
+               {.unit = "m", .check = Check::non_negative(), .doc = "measurement noise std on x, y, z (paper: 0.05)"});
+      g.number("other_std", s.noise_other_std,
+               {.check = Check::non_negative(),
+                .doc = "measurement noise std on the other 7 measured states, in the SI unit of each (paper: 0.001)"});
+    });
+    a.group("plant", "the simulated vehicle", [&](auto& g) {
+      g.integer("substeps", s.plant_substeps, {.check = Check::range(1, 1000), .doc = "RK4 substeps per control period"});
+    });
+    a.group("controller", s.controller, "the two-stage MPC");
+    a.group("observer", s.observer, "the observer of state and wind");
+    a.group("forest", s.forest, "random forest");
+  }
+
+  /// Control steps of the flight: floor(duration / controller.dt), to within 1e-9 of a step.
+  double control_steps() const { return std::floor(duration / controller.dt + 1e-9); }
+
+ private:
+  template <class V>
+  static auto vector_fields(V& v) { return std::array{&v[0], &v[1], &v[2]}; }
 };
 
 }  // namespace quadmpc
