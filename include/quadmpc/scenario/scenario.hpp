@@ -68,7 +68,7 @@ struct ControllerConfig {
   double stage2_switch_margin = 0.05;  ///< goal must be inside the region by this much [m]
   int max_iterations = 100;          ///< solver iteration limit per step
   /// Divide the hover thrust by cos(phi_hat) cos(theta_hat) so a tilted vehicle still carries its
-  /// weight as the linear model assumes (off in the paper; see README "Model").
+  /// weight as the linear model assumes (off in the paper; see docs/model.md "Tilt compensation").
   bool tilt_compensation = false;
   FaultInjectionConfig fault_injection;  ///< off (fraction 0) unless a test asks for it
 };
