@@ -4,7 +4,7 @@
 # scenarios/README.md "Random forests"), with a clear corridor from start to goal guaranteed;
 # scenario.resolved.yaml of each run holds the drawn forest (forest.enabled: false there).
 # Noise: the paper's levels (Sec. III.B). Observer and thrust as in paper_wind_noise.yaml
-# (decoupled observer gain, tilt compensation; see the README's "Observer").
+# (decoupled observer gain, tilt compensation; see docs/model.md, "Observer" and "Tilt compensation").
 name: random_forest
 seed: 1
 duration: 30
