@@ -7,6 +7,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "quadmpc/common/statistics.hpp"
 #include "quadmpc/sim/closed_loop.hpp"
 #include "quadmpc/sim/controller_design.hpp"
 #include "quadmpc/sim/record_qps.hpp"
@@ -22,26 +23,13 @@ double elapsed_us(Clock::time_point a) {
   return std::chrono::duration<double, std::micro>(Clock::now() - a).count();
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
-/// Nearest-rank percentile (p in (0, 100]).
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(v.size())));
-  return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
-}
+double median(const std::vector<double>& v) { return percentile(v, 0.5); }
 
 TimingStats stats(const std::vector<double>& per_qp_us) {
   TimingStats t;
   if (per_qp_us.empty()) return t;
   t.median_us = median(per_qp_us);
-  t.p95_us = percentile(per_qp_us, 95.0);
+  t.p95_us = percentile(per_qp_us, 0.95);
   double sum = 0.0;
   for (double v : per_qp_us) sum += v;
   t.mean_us = sum / static_cast<double>(per_qp_us.size());
@@ -225,7 +213,7 @@ BenchReport run_bench(const Scenario& s, const BenchOptions& o,
     }
     if (!ratios.empty()) {
       h.ratio_per_qp_median = median(ratios);
-      h.ratio_per_qp_p5 = percentile(ratios, 5.0);
+      h.ratio_per_qp_p5 = percentile(ratios, 0.05);
       h.ratio_per_qp_min = *std::min_element(ratios.begin(), ratios.end());
     }
     report.horizons.push_back(h);

@@ -119,40 +119,6 @@ std::string analysis_text(const Scenario& s, const sim::ControllerDesign& d) {
   return o.str();
 }
 
-nlohmann::json summary_json(const sim::Summary& s) {
-  nlohmann::json j;
-  j["name"] = s.name;
-  j["seed"] = s.seed;
-  j["reached_goal"] = s.reached_goal;
-  j["time_to_goal"] = s.time_to_goal ? nlohmann::json(*s.time_to_goal) : nlohmann::json(nullptr);
-  j["steps_to_goal"] = s.steps_to_goal >= 0 ? nlohmann::json(s.steps_to_goal) : nlohmann::json(nullptr);
-  j["final_position_error"] = s.final_position_error;
-  j["steady_state_error"] = s.steady_state_error;
-  j["min_clearance"] = number_or_null(s.min_clearance);
-  j["collisions"] = s.collisions;
-  j["max_tilt"] = s.max_tilt;
-  j["max_yaw"] = s.max_yaw;
-  j["solver_failures"] = s.solver_failures;
-  j["fallbacks"] = s.fallbacks;
-  j["terminal_relaxed_steps"] = s.terminal_relaxed_steps;
-  j["injected_faults"] = s.injected_faults;
-  j["soft_violation_steps"] = s.soft_violation_steps;
-  j["solve_time_ms"] = {{"mean", s.solve_time_ms.mean}, {"p50", s.solve_time_ms.p50},
-                        {"p95", s.solve_time_ms.p95}, {"max", s.solve_time_ms.max}};
-  j["wall_time_s"] = s.wall_time_s;
-  j["steps"] = s.steps;
-  j["stage2_start_time"] = s.stage2_start_time ? nlohmann::json(*s.stage2_start_time) : nlohmann::json(nullptr);
-  j["disturbance_estimate_error"] = s.disturbance_estimate_error;
-  j["disturbance_converged_time"] =
-      s.disturbance_converged_time ? nlohmann::json(*s.disturbance_converged_time) : nlohmann::json(nullptr);
-  j["state_estimate_rmse"] = s.state_estimate_rmse;
-  j["position_estimate_rmse"] = s.position_estimate_rmse;
-  j["terminal_c_max"] = number_or_null(s.terminal_c_max);
-  j["terminal_binding"] = s.terminal_binding;
-  j["units"] = {{"time", "s"}, {"distance", "m"}, {"angle", "rad"}, {"disturbance", "m/s^2"},
-                {"solve_time_ms", "ms"}};
-  return j;
-}
 
 std::string summary_text(const sim::Summary& s, const std::filesystem::path& out_dir) {
   std::ostringstream o;
@@ -195,7 +161,7 @@ void write_run(const std::filesystem::path& dir, const Scenario& s, const sim::R
   std::filesystem::create_directories(dir);
   io::write_file_atomic(dir / "scenario.resolved.yaml", to_yaml(s));
   io::write_file_atomic(dir / "log.csv", sim::log_csv(r));
-  io::write_file_atomic(dir / "summary.json", summary_json(r.summary).dump(2) + "\n");
+  io::write_file_atomic(dir / "summary.json", sim::summary_json(r.summary).dump(2) + "\n");
 }
 
 }  // namespace quadmpc::app

@@ -10,29 +10,23 @@ static_assert(quadmpc::ocp::kMaxGeneral >= static_cast<int>(quadmpc::obstacles::
 
 namespace quadmpc::mpc {
 
-std::string_view to_string(InputSource source) {
-  switch (source) {
-    case InputSource::kOptimal: return "optimal";
-    case InputSource::kShiftedPlan: return "shifted_plan";
-    case InputSource::kLqr: return "lqr";
-  }
-  return "unknown";
-}
-
 MpcController::MpcController(const MpcModel& model, SolverKind solver,
                              const solvers::SolverSettings& settings)
-    : model_(model), solver_(solvers::make_solver(solver, settings)), settings_(settings) {
+    : MpcController(model, solvers::make_solver(solver, settings), settings) {}
+
+MpcController::MpcController(const MpcModel& model, std::unique_ptr<solvers::QpSolver> solver,
+                             const solvers::SolverSettings& settings)
+    : model_(model), solver_(std::move(solver)), settings_(settings) {
   const int n = std::max(model.stage1_horizon, model.stage2_horizon);
   qp_.resize(n);
   qp_.resize(model.stage1_horizon);
 }
 
-void MpcController::build(const MpcInput& in, ocp::OcpQp& qp) const {
+void MpcController::build(const ControlInput& in, ocp::OcpQp& qp) const {
   const int N = in.stage2 ? model_.stage2_horizon : model_.stage1_horizon;
   qp.resize(N);
   qp.x0 = in.x_hat;
   const StateVector b = model_.Bd * in.d_hat;
-  const int nh = in.region ? in.region->size() : 0;
   // Stage cost (x - x_r)'Q(x - x_r) + (u - u_r)'R(u - u_r) in the QP's 1/2 z'Hz + h'z form.
   for (int k = 0; k <= N; ++k) {
     ocp::Stage& st = qp.stages[static_cast<std::size_t>(k)];
@@ -50,10 +44,11 @@ void MpcController::build(const MpcInput& in, ocp::OcpQp& qp) const {
     st.u_ub = model_.u_ub;
     // Halfplanes n'p >= offset on predicted positions k >= 1 (x_0 is given), soft:
     // -n_x x - n_y y - s <= -offset.
-    const int rows = k == 0 ? 0 : nh;
+    const obstacles::FreeRegion* region = in.regions.at(k);
+    const int rows = region ? region->size() : 0;
     st.resize_general(rows);
     for (int i = 0; i < rows; ++i) {
-      const auto& h = (*in.region)[i];
+      const auto& h = (*region)[i];
       st.G(i, state_index::kX) = -h.normal.x();
       st.G(i, state_index::kY) = -h.normal.y();
       st.g(i) = -h.offset;
@@ -61,7 +56,7 @@ void MpcController::build(const MpcInput& in, ocp::OcpQp& qp) const {
     }
     if (model_.zero_yaw_torque && k < N) {
       st.resize_equality(1);
-      st.E.row(0) = InputVector(1.0, -1.0, 1.0, -1.0).transpose();
+      st.E.row(0) = yaw_torque_row().transpose();
     } else {
       st.resize_equality(0);
     }
@@ -85,16 +80,6 @@ bool MpcController::usable(const ocp::OcpQp& qp, const ocp::OcpSolution& sol,
   constexpr double kBoundTolerance = 1e-6;  // [N]
   return ((u0 - model_.u_ub).array() <= kBoundTolerance).all() &&
          ((model_.u_lb - u0).array() <= kBoundTolerance).all();
-}
-
-InputVector MpcController::lqr_input(const MpcInput& in) const {
-  InputVector u = in.u_r - model_.K * (in.x_hat - in.x_r);
-  if (!u.allFinite()) u = in.u_r.allFinite() ? in.u_r : InputVector::Zero();
-  if (model_.zero_yaw_torque) {
-    const InputVector e(1.0, -1.0, 1.0, -1.0);
-    u -= e * (e.dot(u) / e.squaredNorm());
-  }
-  return u.cwiseMax(model_.u_lb).cwiseMin(model_.u_ub);
 }
 
 void MpcController::shift_into_warm_start(const ocp::OcpQp& qp) {
@@ -131,8 +116,8 @@ void MpcController::shift_into_warm_start(const ocp::OcpQp& qp) {
   warm_.x[0] = qp.x0;
 }
 
-MpcOutput MpcController::step(const MpcInput& in) {
-  MpcOutput out;
+ControlOutput MpcController::step(const ControlInput& in) {
+  ControlOutput out;
   build(in, qp_);
   shift_into_warm_start(qp_);
   out.result = solver_->solve(qp_, have_warm_ ? &warm_ : nullptr, solution_);
@@ -156,6 +141,7 @@ MpcOutput MpcController::step(const MpcInput& in) {
     return out;
   }
   // Fallbacks: the previous plan, shifted by the steps since it was made, else LQR.
+  out.fallback = true;
   if (plan_age_ >= 0 && plan_age_ + 1 < static_cast<int>(plan_.u.size())) {
     ++plan_age_;
     out.u = plan_.u[static_cast<std::size_t>(plan_age_)];
@@ -163,7 +149,7 @@ MpcOutput MpcController::step(const MpcInput& in) {
     if (out.u.allFinite()) return out;
   }
   plan_age_ = -1;
-  out.u = lqr_input(in);
+  out.u = lqr_law(model_, in);
   out.source = InputSource::kLqr;
   return out;
 }

@@ -604,7 +604,7 @@ void expand_forest(Scenario& s, const std::string& source, Locations& locations)
   s.obstacles = f.obstacles;
   s.start_position = f.start_W;
   s.goal_position = f.goal_W;
-  s.wind_acceleration = f.wind_W;
+  s.wind.acceleration = f.wind_W;
   s.forest.enabled = false;
   for (const char* key : {"obstacles", "start.position", "goal.position", "wind.acceleration"}) {
     const std::string prefix = std::string(key) + ".";

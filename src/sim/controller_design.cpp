@@ -54,7 +54,7 @@ ControllerDesign design_controller(const Scenario& s, const KeyLocations& where)
   }
 
   d.observer = observer::design_observer(d.discrete, s.observer.eigenvalues, s.observer.design);
-  if (!d.observer.ok)
+  if (!d.observer.ok && s.observer.type == EstimatorKind::kLuenberger)  // the gain the loop will run
     throw where.error("observer.eigenvalues", "pole placement failed (" + d.observer.error + ")");
 
   const double hover = d.params.hover_force();

@@ -21,14 +21,14 @@ std::vector<RecordedQp> record_qps(const Scenario& s, const ControllerDesign& de
   out.reserve(wanted.size());
   std::size_t next = 0;
   int k = 0;
-  run_closed_loop(s, design, [&](const LogRow& row, const mpc::MpcController& c) {
-    if (next < wanted.size() && wanted[next] == k) {
+  run_closed_loop(s, design, [&](const LogRow& row, const mpc::Controller& c) {
+    if (next < wanted.size() && wanted[next] == k && c.last_qp() != nullptr) {
       RecordedQp r;
       r.step = k;
       r.stage = row.stage;
-      r.qp = c.last_problem();
+      r.qp = *c.last_qp();
       // A relaxed terminal set was solved again from cold: no warm start for that problem.
-      if (!row.terminal_relaxed && c.last_warm_start() != nullptr) r.warm_start = *c.last_warm_start();
+      if (!row.terminal_relaxed && c.last_qp_warm_start() != nullptr) r.warm_start = *c.last_qp_warm_start();
       out.push_back(std::move(r));
       ++next;
     }

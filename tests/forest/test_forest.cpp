@@ -169,7 +169,7 @@ TEST(ForestScenario, ExpandsFromTheSeedAndResolvesToItself) {
   EXPECT_EQ(s.obstacles.front().cx, f.obstacles.front().cx);
   EXPECT_EQ(s.start_position, f.start_W);
   EXPECT_EQ(s.goal_position, f.goal_W);
-  EXPECT_EQ(s.wind_acceleration, f.wind_W);
+  EXPECT_EQ(s.wind.acceleration, f.wind_W);
   EXPECT_EQ(where.locate("obstacles").line, 4);  // generated keys point at forest.enabled
 
   const std::string resolved = to_yaml(s);

@@ -37,7 +37,7 @@ TEST(MpcController, UnconstrainedStage2EqualsLqr) {
     mm.u_ub.setConstant(1e3);
     mm.zero_yaw_torque = yaw_equality;
     mpc::MpcController c(mm, SolverKind::kIpopt, solvers::SolverSettings{});
-    mpc::MpcInput in;
+    mpc::ControlInput in;
     in.x_hat << 0.3, -0.2, 0.1, 0.05, 0.0, 0.0, 0.01, -0.02, 0.0, 0.0;
     in.x_r.head<3>() = Vector3(1.0, 0.5, 1.0);
     in.stage2 = true;
@@ -60,8 +60,8 @@ TEST(MpcController, BuildsSoftHalfplanesOnPredictedPositionsOnly) {
   mpc::MpcController c(mm, SolverKind::kIpopt, solvers::SolverSettings{});
   obstacles::FreeRegion region;
   region.push_back({Eigen::Vector2d(1.0, 0.0), 2.0, 0});
-  mpc::MpcInput in;
-  in.region = &region;
+  mpc::ControlInput in;
+  in.regions = obstacles::HorizonRegions(&region);
   ocp::OcpQp qp;
   c.build(in, qp);
   ASSERT_EQ(qp.horizon, mm.stage1_horizon);
@@ -80,8 +80,8 @@ TEST(MpcController, HalfplaneHoldsAndFailingSolveFallsBack) {
   mpc::MpcController c(mm, SolverKind::kIpopt, solvers::SolverSettings{});
   obstacles::FreeRegion region;
   region.push_back({Eigen::Vector2d(-1.0, 0.0), -0.5, 0});  // x <= 0.5
-  mpc::MpcInput in;
-  in.region = &region;
+  mpc::ControlInput in;
+  in.regions = obstacles::HorizonRegions(&region);
   in.x_r.head<3>() = Vector3(3.0, 0.0, 0.0);  // target beyond the halfplane
   const auto out = c.step(in);
   ASSERT_EQ(out.source, mpc::InputSource::kOptimal);
@@ -93,7 +93,7 @@ TEST(MpcController, HalfplaneHoldsAndFailingSolveFallsBack) {
   const auto f1 = c.step(in);
   EXPECT_EQ(f1.source, mpc::InputSource::kShiftedPlan);
   EXPECT_TRUE(f1.u.allFinite());
-  mpc::MpcOutput f;
+  mpc::ControlOutput f;
   for (int i = 0; i < 12; ++i) f = c.step(in);
   EXPECT_EQ(f.source, mpc::InputSource::kLqr);
   EXPECT_TRUE(f.u.allFinite());

@@ -42,7 +42,7 @@ Scenario everything_changed() {
   s.goal_position = Vector3(20.0, 3.0, 2.0);
   s.goal_tolerance = 0.1;
   s.obstacles = {{5.0, 1.0, 0.5}, {-3.25, 7.0, 1.0 / 7.0}};
-  s.wind_acceleration = Vector3(0.5, -0.25, 0.0);
+  s.wind.acceleration = Vector3(0.5, -0.25, 0.0);
   s.noise_position_std = 0.05;
   s.noise_other_std = 0.001;
   s.plant_substeps = 1000;

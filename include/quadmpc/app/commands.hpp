@@ -27,7 +27,6 @@ LoadedScenario load(const std::string& path, const std::vector<std::string>& ove
 nlohmann::json analysis_json(const Scenario& s, const sim::ControllerDesign& d);
 std::string analysis_text(const Scenario& s, const sim::ControllerDesign& d);
 
-nlohmann::json summary_json(const sim::Summary& s);
 std::string summary_text(const sim::Summary& s, const std::filesystem::path& out_dir);
 
 /// The fresh default output folder: ./<name>, else ./<name>-2, -3, ...

@@ -10,6 +10,18 @@ namespace quadmpc {
 /// Largest horizon of either stage [steps].
 inline constexpr int kMaxHorizon = 200;
 
+/// Which controller the loop runs (controller.type).
+enum class ControllerKind {
+  kMpc,  ///< the two-stage MPC (the paper's)
+  kLqr,  ///< the LQR law about the selected target, no obstacle handling (a baseline)
+};
+
+template <>
+struct EnumNames<ControllerKind> {
+  static constexpr std::array<std::pair<std::string_view, ControllerKind>, 2> kNames{
+      {{"mpc", ControllerKind::kMpc}, {"lqr", ControllerKind::kLqr}}};
+};
+
 /// The paper's weights, shaped so the x-y sweep is one key (controller.weights.position_xy).
 /// Q = diag(xy, xy, z, v, v, v, angle, angle, rate, rate), R = input * I4.
 struct Weights {
@@ -36,6 +48,7 @@ struct Weights {
 };
 
 struct ControllerConfig {
+  ControllerKind type = ControllerKind::kMpc;
   double dt = 0.1;                                      ///< control period [s]
   Discretization discretization = Discretization::kZoh;  ///< zoh (default) or euler (paper)
   SolverKind solver = SolverKind::kRiccati;  ///< riccati (default) or ipopt (the reference)
@@ -57,6 +70,9 @@ struct ControllerConfig {
   /// The controller.* keys (common/fields.hpp).
   template <class Archive, class Self>
   static void fields(Archive& a, Self& c) {
+    a.choice("type", c.type,
+             {.doc = "the controller: `mpc` (the two-stage MPC, the paper's) or `lqr` (u = u_r - K (x_hat - x_r) "
+                     "about the selected target, clipped to the rotor bounds, no obstacle handling: a baseline)"});
     a.number("dt", c.dt, {.unit = "s", .check = Check::interval(0.0, 1.0, true), .doc = "control period"});
     a.choice("discretization", c.discretization,
              {.doc = "model discretization: exact zero-order hold, or the paper's forward Euler"});

@@ -8,6 +8,18 @@
 
 namespace quadmpc {
 
+/// Which estimator the loop runs (observer.type).
+enum class EstimatorKind {
+  kLuenberger,   ///< the Luenberger observer of state and wind (the paper's)
+  kGroundTruth,  ///< the true model state and wind: the baseline for comparing estimators
+};
+
+template <>
+struct EnumNames<EstimatorKind> {
+  static constexpr std::array<std::pair<std::string_view, EstimatorKind>, 2> kNames{
+      {{"luenberger", EstimatorKind::kLuenberger}, {"ground_truth", EstimatorKind::kGroundTruth}}};
+};
+
 /// How the observer gain is chosen among those that place the eigenvalues.
 enum class ObserverDesignMethod {
   kPlace,      ///< SLICOT SB01BD multi-input placement on the dual (the paper's `place`)
@@ -21,6 +33,7 @@ struct EnumNames<ObserverDesignMethod> {
 };
 
 struct ObserverConfig {
+  EstimatorKind type = EstimatorKind::kLuenberger;
   ObserverDesignMethod design = ObserverDesignMethod::kPlace;
   /// 13 desired eigenvalues of A_aug - L C_aug (paper's values); complex ones in conjugate pairs.
   std::vector<std::complex<double>> eigenvalues{-0.1, -0.1, -0.1, -0.03, -0.03, -0.03, 0.3,
@@ -29,6 +42,9 @@ struct ObserverConfig {
   /// The observer.* keys (common/fields.hpp).
   template <class Archive, class Self>
   static void fields(Archive& a, Self& o) {
+    a.choice("type", o.type,
+             {.doc = "the estimator: `luenberger` (the observer of state and wind designed below, the paper's) or "
+                     "`ground_truth` (the true model state and wind: the baseline to compare estimators with)"});
     a.poles("eigenvalues", o.eigenvalues,
             {.doc = "poles of A_aug - L C_aug; each entry is a number (real) or `[re, im]`",
              .note = "each abs(lambda) < 1; a complex entry must be followed immediately by its conjugate",

@@ -1,8 +1,10 @@
 #pragma once
 // The convex free region of one control step: an intersection of halfplanes on the horizontal
 // position (PAPER_NOTES "Constraints"), stored in fixed capacity so the loop never allocates.
+#include <algorithm>
 #include <array>
 #include <cassert>
+#include <span>
 
 #include <Eigen/Core>
 
@@ -41,6 +43,30 @@ class FreeRegion {
  private:
   std::array<Halfplane, kMaxHalfplanes> halfplanes_{};
   int size_ = 0;
+};
+
+/// The free region of each predicted stage k >= 1 of a horizon (x_0 is given, so stage 0 has
+/// none): one region shared by every stage (obstacles that stand still), or one per stage
+/// (entry k - 1; past the end the last one holds). Views, not owners: the planner keeps the data.
+class HorizonRegions {
+ public:
+  HorizonRegions() = default;
+  /// Every stage gets `shared` (null: no halfplanes anywhere).
+  explicit HorizonRegions(const FreeRegion* shared) : shared_(shared) {}
+  /// Stage k gets per_stage[min(k, size) - 1].
+  explicit HorizonRegions(std::span<const FreeRegion> per_stage) : per_stage_(per_stage) {}
+
+  /// The region of stage k (null for k = 0 or when there are no halfplanes).
+  const FreeRegion* at(int k) const {
+    if (k <= 0) return nullptr;
+    if (per_stage_.empty()) return shared_;
+    const std::size_t i = std::min(static_cast<std::size_t>(k), per_stage_.size()) - 1;
+    return &per_stage_[i];
+  }
+
+ private:
+  const FreeRegion* shared_ = nullptr;
+  std::span<const FreeRegion> per_stage_;
 };
 
 /// Signed slack normal' point - offset [m] of one halfplane (negative = violated).

@@ -16,6 +16,7 @@
 #include "quadmpc/observer/observer_config.hpp"
 #include "quadmpc/obstacles/cylinder.hpp"
 #include "quadmpc/plant/vehicle.hpp"
+#include "quadmpc/wind/wind.hpp"
 
 namespace quadmpc {
 
@@ -33,7 +34,7 @@ struct Scenario {
   Vector3 goal_position{10.0, 0.0, 1.0};  ///< [m]
   double goal_tolerance = 0.05;           ///< [m] reached when |p - goal| below this
   std::vector<Cylinder> obstacles;
-  Vector3 wind_acceleration = Vector3::Zero();  ///< constant wind [m/s^2]
+  WindConfig wind;                        ///< the disturbance model
   double noise_position_std = 0.0;        ///< [m] on x, y, z
   double noise_other_std = 0.0;           ///< on the other 7 measured states (SI units)
   int plant_substeps = 10;                ///< RK4 substeps per control period
@@ -65,10 +66,7 @@ struct Scenario {
            {.unit = "m", .doc = "vertical cylinders, infinite in z",
             .note = "(the OCP's halfplane rows per stage); both keys required in each",
             .default_note = "(paper.yaml: 6 cylinders)", .max_items = obstacles::kMaxObstacles});
-    a.group("wind", "the disturbance", [&](auto& g) {
-      g.numbers("acceleration", vector_fields(s.wind_acceleration),
-                {.unit = "m/s^2", .doc = "constant wind, as an acceleration of the vehicle"});
-    });
+    a.group("wind", s.wind, "the disturbance");
     a.group("noise", "measurement noise", [&](auto& g) {
       g.number("position_std", s.noise_position_std,
                {.unit = "m", .check = Check::non_negative(), .doc = "measurement noise std on x, y, z (paper: 0.05)"});

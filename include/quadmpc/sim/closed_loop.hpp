@@ -8,87 +8,15 @@
 #include <string>
 #include <vector>
 
-#include "quadmpc/mpc/mpc_controller.hpp"
+#include "quadmpc/mpc/controller.hpp"
 #include "quadmpc/scenario/scenario.hpp"
 #include "quadmpc/sim/controller_design.hpp"
+#include "quadmpc/sim/flight_log.hpp"
 
 namespace quadmpc::sim {
 
-/// One row of log.csv: the state of the loop at time t, and the input applied over [t, t + dt).
-struct LogRow {
-  double t = 0.0;                     ///< [s]
-  PlantState x_true = PlantState::Zero();
-  StateVector x_hat = StateVector::Zero();
-  StateVector y = StateVector::Zero();  ///< measurement
-  Vector3 d_true = Vector3::Zero();     ///< wind [m/s^2]
-  Vector3 d_hat = Vector3::Zero();
-  InputVector F = InputVector::Zero();  ///< rotor forces applied [N]
-  int stage = 1;
-  Vector3 goal = Vector3::Zero();       ///< current (intermediate or final) goal [m]
-  StateVector x_ref = StateVector::Zero();  ///< selected target state
-  bool target_exact = true;
-  double clearance = 0.0;               ///< true distance to the nearest obstacle surface
-                                        ///< inflated by the vehicle radius [m]
-  int halfplanes = 0;
-  solvers::SolveStatus solver_status = solvers::SolveStatus::kSolved;
-  int solver_iterations = 0;
-  double solve_time_ms = 0.0;           ///< wall clock
-  double kkt_residual = 0.0;
-  mpc::InputSource input_source = mpc::InputSource::kOptimal;
-  bool terminal_relaxed = false;
-  double soft_violation = 0.0;          ///< largest planned halfplane slack [m]
-  double terminal_level = 0.0;          ///< c in force (stage 2) [-]
-};
-
-/// Column names of log.csv, in order.
-const std::vector<std::string>& log_columns();
-/// Columns that depend on the wall clock (excluded from determinism and regression checks).
-const std::vector<std::string>& wall_clock_columns();
-void append_csv_header(std::string& out);
-void append_csv_row(std::string& out, const LogRow& row);
-
-struct SolveTimeStats { double mean = 0, p50 = 0, p95 = 0, max = 0; };  ///< [ms]
-
-struct Summary {
-  std::string name;
-  std::uint64_t seed = 0;
-  bool reached_goal = false;
-  std::optional<double> time_to_goal;   ///< [s]
-  int steps_to_goal = -1;
-  double final_position_error = 0.0;    ///< [m]
-  double steady_state_error = 0.0;      ///< max |p - goal| over the last 2 s [m]
-  double min_clearance = 0.0;           ///< [m]
-  int collisions = 0;                   ///< steps with negative clearance
-  double max_tilt = 0.0;                ///< max |phi|, |theta| [rad]
-  double max_yaw = 0.0;                 ///< max |psi| [rad]
-  int solver_failures = 0;              ///< solves not usable: status other than solved, or a
-                                        ///< "solved" answer that was non-finite or misshapen
-  int fallbacks = 0;                    ///< steps whose input did not come from a solve
-  int terminal_relaxed_steps = 0;
-  int injected_faults = 0;              ///< solves corrupted by controller.fault_injection
-  int soft_violation_steps = 0;         ///< steps whose plan used a halfplane slack > 1e-6 m
-  SolveTimeStats solve_time_ms;
-  double wall_time_s = 0.0;
-  int steps = 0;
-  std::optional<double> stage2_start_time;  ///< [s]
-  double disturbance_estimate_error = 0.0;  ///< final |dhat - d| [m/s^2]
-  std::optional<double> disturbance_converged_time;  ///< first t after which |dhat - d| stays <= max(10 % |d|, 0.01 m/s^2) [s]
-  double state_estimate_rmse = 0.0;     ///< RMS over steps of |x_hat - x| (10 model states)
-  double position_estimate_rmse = 0.0;  ///< [m]
-  double terminal_c_max = 0.0;          ///< at the stage-2 switch (frozen constraints)
-  std::string terminal_binding;
-};
-
-struct RunResult {
-  std::vector<LogRow> log;
-  Summary summary;
-};
-
-/// log.csv text of a run (header and one row per step).
-std::string log_csv(const RunResult& r);
-
 /// Optional observer of each step (progress, recording QPs for tests and benchmarks).
-using StepCallback = std::function<void(const LogRow&, const mpc::MpcController&)>;
+using StepCallback = std::function<void(const LogRow&, const mpc::Controller&)>;
 
 /// Runs scenario s with its design. Never throws on a solver failure (handled by fallbacks).
 RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design,

@@ -37,9 +37,6 @@ struct ControllerDesign {
 StateMatrix state_weight(const Weights& w);
 InputWeightMatrix input_weight(const Weights& w);
 
-/// Yaw torque row: kappa (F1 - F2 + F3 - F4) = 0 <=> [1, -1, 1, -1] u = 0.
-inline InputVector yaw_torque_row() { return InputVector(1.0, -1.0, 1.0, -1.0); }
-
 /// Halfplanes facing point p (no tilt) as terminal-set rows.
 std::vector<design::PositionHalfplane> halfplanes_facing(const Scenario& s, double inflation,
                                                          const Eigen::Vector2d& p);
