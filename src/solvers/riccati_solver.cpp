@@ -1,7 +1,7 @@
-// The riccati backend behind the QpSolver interface (the algorithm is in riccati_ipm.cpp).
+// The riccati backend behind the QpSolver interface (the algorithm is in riccati/).
 #include "quadmpc/solvers/riccati_solver.hpp"
 
-#include "riccati_ipm.hpp"
+#include "solvers/riccati/ipm.hpp"
 
 namespace quadmpc::solvers {
 namespace {

@@ -1,24 +1,23 @@
 // Proof that the riccati backend does not allocate inside solve() after the first call at a
 // given size, on two layers:
-//  * Eigen heap: this translation unit compiles the IPM a second time (own namespace, see
-//    QUADMPC_RICCATI_NS) with EIGEN_RUNTIME_NO_MALLOC and asserts enabled, so any Eigen heap
-//    allocation while Eigen::internal::set_is_malloc_allowed(false) aborts;
+//  * Eigen heap: CMake compiles the IPM's sources (src/solvers/riccati/*.cpp) a second time, as
+//    the OBJECT library quadmpc_riccati_no_malloc linked into this test, in their own namespace
+//    (QUADMPC_RICCATI_NS) with EIGEN_RUNTIME_NO_MALLOC and asserts enabled; this file gets the
+//    same definitions. Any Eigen heap allocation while
+//    Eigen::internal::set_is_malloc_allowed(false) then aborts;
 //  * C++ heap (std::vector growth, std::string, ...): the global operator new is replaced in
 //    this test binary by a counting one that is armed only around the measured solves; this
 //    also covers the library build of the solver, through make_riccati_solver().
-#ifdef NDEBUG
-#undef NDEBUG  // Eigen's malloc guard is an eigen_assert
+#if !defined(EIGEN_RUNTIME_NO_MALLOC) || defined(NDEBUG)
+#error "built by CMake with EIGEN_RUNTIME_NO_MALLOC and without NDEBUG (see CMakeLists.txt)"
 #endif
-#define EIGEN_RUNTIME_NO_MALLOC
-#define QUADMPC_RICCATI_NS riccati_no_malloc_check
 #include <Eigen/Core>
 
 #include <atomic>
 #include <cstdlib>
 #include <new>
 
-// The implementation under test, compiled into this translation unit.
-#include "../../src/solvers/riccati_ipm.cpp"
+#include "solvers/riccati/ipm.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,0 +1,89 @@
+#pragma once
+// Internals of the riccati backend: the interior point method over the per-stage workspace of
+// stage.hpp. Its member functions are defined by seam: the problem cache and structure detection
+// (cache.cpp), the iterate (iterate.cpp), the residuals (residuals.cpp), the factorisation
+// (factorization.cpp), the Newton step (newton.cpp) and the interior point loop (ipm.cpp).
+#include <cstdint>
+#include <vector>
+
+#include "solvers/riccati/stage.hpp"
+
+namespace quadmpc::solvers::QUADMPC_RICCATI_NS {
+
+/// The interior point method. One object per solver instance; reuse it across solves.
+class RiccatiIpm {
+ public:
+  RiccatiIpm(const SolverSettings& settings, const RiccatiOptions& options)
+      : settings_(settings), options_(options) {}
+
+  /// One solve (see riccati_solver.hpp); the workspace is kept for the next call.
+  SolveResult solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start,
+                    ocp::OcpSolution& solution);
+
+  /// The inequalities after a step, without taking it (preview_step).
+  struct StepPreview {
+    double mu = 0.0, complementarity = 0.0;  // mean and largest product after the step
+    double lam_mean = 0.0, lam_max = 0.0;    // inequality multipliers after the step
+  };
+
+ private:
+  /// Norms of the current iterate's residuals (compute_residuals).
+  struct Norms {
+    double stationarity = 0.0, primal = 0.0, complementarity = 0.0, mu = 0.0, lam_max = 0.0;
+    double multiplier_max = 0.0;  // over every multiplier, pi and nu included
+    double lam_mean = 0.0;        // mean inequality multiplier
+  };
+  /// Residuals of a lower/upper bound pair on z: r of each, their multipliers added to grad,
+  /// and their share of the norms and of the complementarity and multiplier sums.
+  template <int n>
+  static void bound_pair_residuals(BoundBlock<n>& lo, BoundBlock<n>& hi,
+                                   const Eigen::Matrix<double, n, 1>& z,
+                                   Eigen::Matrix<double, n, 1>& grad, Norms& norms,
+                                   double& comp_sum, double& lam_sum);
+
+  bool warm_start_matches(const ocp::OcpQp& qp, const ocp::OcpSolution& ws) const;
+  /// checked_[k]: ocp::kChecked* flags of the parts of stage k that are bitwise the cached
+  /// ones (Q_seen, R_seen; A_seen, B_seen, E_seen), which passed validate in an earlier solve.
+  void compare_cached(const ocp::OcpQp& qp);
+  void load_data(const ocp::OcpQp& qp);  // after validate passed (checked_ set)
+  /// allow_lqr: a cold start may use the unconstrained LQ optimum (needs a factorisation).
+  void initialize(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start, bool allow_lqr);
+  Norms compute_residuals(const ocp::OcpQp& qp);
+  double hard_violation(const ocp::OcpQp& qp) const;  // of the current primal, l1
+  bool factorize(const ocp::OcpQp& qp);  // false: R + B'PB or E H^-1 E' not positive definite
+  /// Newton direction for the centring target sigma_mu, with up to refinement_passes
+  /// passes of iterative refinement on the condensed system.
+  void solve_newton(const ocp::OcpQp& qp, double sigma_mu, int refinement_passes);
+  void build_rhs(const ocp::OcpQp& qp, double sigma_mu);
+  /// rhs_* -> dx, du, pi_lin (and nu_lin when with_nu).
+  void riccati_solve(const ocp::OcpQp& qp, bool with_nu);
+  void compute_nu(const ocp::OcpQp& qp);
+  void refine(const ocp::OcpQp& qp, int refinement_passes);
+  double condensed_residual(const ocp::OcpQp& qp);  // rhs_* += K z (in place), its norm
+  void apply_hessian(const ocp::OcpQp& qp, int k, StateVector& hx, InputVector& hu) const;
+  void recover_inequalities(const ocp::OcpQp& qp);
+  /// Largest alpha <= cap keeping one stage's slacks and multipliers nonnegative.
+  static double stage_max_step(const StageWork& S, double cap);
+  /// The inequalities after a step alpha, without taking it (one pass): the mean and the
+  /// largest product (t + alpha dt)(lam + alpha dlam), and the mean and the largest multiplier
+  /// lam + alpha dlam (pi and nu come from take_step).
+  StepPreview preview_step(double alpha) const;
+  void store_corrector_terms();
+  /// pi_nu_max (may be null): raised to the largest |pi|, |nu| after the step.
+  void take_step(double alpha, double* pi_nu_max = nullptr);
+  void write_solution(const ocp::OcpQp& qp, ocp::OcpSolution& solution) const;
+
+  SolverSettings settings_;
+  RiccatiOptions options_;
+  int N_ = 0;
+  int num_inequalities_ = 0;
+  bool equality_rank_ok_ = true;
+  double scale_dual_ = 1.0, scale_primal_ = 1.0;  // cost gradients; data of the constraints
+  double scale_iter_ = 1.0;  // scale_dual_ and the current multipliers
+  std::vector<StageWork> stages_;  // capacity: largest N + 1 seen
+  std::vector<std::uint8_t> checked_;  // of compare_cached, one per stage
+  TerminalWork terminal_;
+  double max_step_ = 0.0;  // of the last recover_inequalities: the step to the boundary
+};
+
+}  // namespace quadmpc::solvers::QUADMPC_RICCATI_NS
