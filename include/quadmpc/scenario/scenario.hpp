@@ -8,6 +8,7 @@
 
 #include "quadmpc/common/types.hpp"
 #include "quadmpc/forest/forest_config.hpp"
+#include "quadmpc/solvers/solver_config.hpp"
 
 namespace quadmpc {
 
@@ -28,7 +29,6 @@ struct Cylinder {
 };
 
 enum class Discretization { kEuler, kZoh };
-enum class SolverKind { kIpopt, kRiccati };
 
 /// The paper's weights, shaped so the x-y sweep is one key (controller.weights.position_xy).
 /// Q = diag(xy, xy, z, v, v, v, angle, angle, rate, rate), R = input * I4.
@@ -39,18 +39,6 @@ struct Weights {
   double angle = 1.0;         ///< [1/rad^2] roll, pitch
   double angular_rate = 1.0;  ///< [s^2/rad^2] roll, pitch rates
   double input = 0.02;        ///< [1/N^2] rotor force deviation
-};
-
-/// Test aid: make a fraction of the QP solves fail or return garbage (controller.fault_injection).
-enum class FaultMode {
-  kFail,       ///< status numerical_error, no solution
-  kNan,        ///< status solved, but the first input is NaN
-  kWrongSize,  ///< status solved, but the plan is one step short
-  kMixed,      ///< one of the three above, drawn per fault
-};
-struct FaultInjectionConfig {
-  double fraction = 0.0;  ///< share of solves to corrupt, in [0, 1]
-  FaultMode mode = FaultMode::kMixed;
 };
 
 struct ControllerConfig {

@@ -6,6 +6,7 @@
 
 #include "quadmpc/common/random.hpp"
 #include "quadmpc/solvers/qp_solver.hpp"
+#include "quadmpc/solvers/solver_config.hpp"
 
 namespace quadmpc::solvers {
 

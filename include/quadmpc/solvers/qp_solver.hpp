@@ -5,7 +5,7 @@
 #include <string_view>
 
 #include "quadmpc/ocp/ocp_qp.hpp"
-#include "quadmpc/scenario/scenario.hpp"
+#include "quadmpc/solvers/solver_config.hpp"
 
 namespace quadmpc::solvers {
 
