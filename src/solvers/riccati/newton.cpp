@@ -257,31 +257,23 @@ void RiccatiIpm::refine(const ocp::OcpQp& qp, int refinement_passes) {
   const double target = 1e-2 * settings_.tolerance * scale_iter_;
   double res = condensed_residual(qp);
   if (res > target) {
-    for (int k = 0; k <= N_; ++k) {
-      StageWork& S = stages_[k];
-      S.acc_dx = S.dx;
-      S.acc_du = S.du;
-      S.acc_pi = S.pi_lin;
-      S.acc_nu = S.nu_lin;
-    }
-    for (int pass = 0; pass < refinement_passes && res > target; ++pass) {
-      riccati_solve(qp, true);
+    // op(accumulated part, direction part) on the four parts of every stage's direction.
+    const auto each_part = [&](auto op) {
       for (int k = 0; k <= N_; ++k) {
         StageWork& S = stages_[k];
-        S.acc_dx += S.dx;
-        S.acc_du += S.du;
-        S.acc_pi += S.pi_lin;
-        S.acc_nu += S.nu_lin;
+        op(S.acc_dx, S.dx);
+        op(S.acc_du, S.du);
+        op(S.acc_pi, S.pi_lin);
+        op(S.acc_nu, S.nu_lin);
       }
+    };
+    each_part([](auto& acc, const auto& d) { acc = d; });
+    for (int pass = 0; pass < refinement_passes && res > target; ++pass) {
+      riccati_solve(qp, true);
+      each_part([](auto& acc, const auto& d) { acc += d; });
       res = condensed_residual(qp);
     }
-    for (int k = 0; k <= N_; ++k) {
-      StageWork& S = stages_[k];
-      S.dx = S.acc_dx;
-      S.du = S.acc_du;
-      S.pi_lin = S.acc_pi;
-      S.nu_lin = S.acc_nu;
-    }
+    each_part([](const auto& acc, auto& d) { d = acc; });
   }
 }
 
