@@ -69,7 +69,7 @@ void MpcController::build(const MpcInput& in, ocp::OcpQp& qp) const {
 
 bool MpcController::usable(const ocp::OcpQp& qp, const ocp::OcpSolution& sol,
                            const solvers::SolveResult& r) const {
-  if (r.status != solvers::SolveStatus::kSolved) return false;
+  if (!r.ok()) return false;  // an invalid problem (r.error) or an unsolved one
   if (static_cast<int>(sol.u.size()) != qp.horizon || static_cast<int>(sol.x.size()) != qp.horizon + 1)
     return false;
   for (const auto& u : sol.u)

@@ -89,7 +89,9 @@ void append_csv_row(std::string& out, const LogRow& r) {
   num(r.target_exact ? 1 : 0);
   num(r.clearance);
   num(r.halfplanes);
-  text(solvers::to_string(r.solver_status));
+  // One column: an invalid problem reads "invalid_problem" there as it did as a status.
+  text(r.solver_error != solvers::SolveError::kNone ? solvers::to_string(r.solver_error)
+                                                    : solvers::to_string(r.solver_status));
   num(r.solver_iterations);
   num(r.solve_time_ms);
   num(r.kkt_residual);
@@ -234,6 +236,7 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
     in.terminal_level = terminal_level;
     const mpc::MpcOutput out = controller.step(in);
     row.solver_status = out.result.status;
+    row.solver_error = out.result.error;
     row.solver_iterations = out.result.iterations;
     row.solve_time_ms = out.result.solve_time_ms;
     row.kkt_residual = out.result.residuals.max();

@@ -2,7 +2,6 @@
 #include "quadmpc/solvers/ipopt_solver.hpp"
 
 #include <chrono>
-#include <exception>
 #include <mutex>
 #include <sstream>
 #include <string>
@@ -102,17 +101,15 @@ class IpoptSolver final : public QpSolver {
   SolveResult solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start,
                     ocp::OcpSolution& solution) override {
     SolveResult result;
+    // Only Ipopt's own exceptions are a solver outcome (OptimizeTNLP catches those of the
+    // callbacks itself and returns a status). The project's code on this path throws nothing
+    // of its own (bad data is SolveError::kInvalidProblem); anything else, std::bad_alloc
+    // included, is not a solve outcome and propagates.
     try {
       solve_impl(qp, warm_start, solution, result);
     } catch (const Ipopt::IpoptException& e) {
       result.status = SolveStatus::kNumericalError;
       result.detail = "Ipopt exception: " + e.Message();
-    } catch (const std::exception& e) {
-      result.status = SolveStatus::kNumericalError;
-      result.detail = std::string("exception: ") + e.what();
-    } catch (...) {
-      result.status = SolveStatus::kNumericalError;
-      result.detail = "unknown exception";
     }
     return result;
   }
@@ -122,7 +119,7 @@ class IpoptSolver final : public QpSolver {
                   ocp::OcpSolution& solution, SolveResult& result) {
     const std::string invalid = ocp::validate(qp);
     if (!invalid.empty()) {
-      result.status = SolveStatus::kInvalidProblem;
+      result.error = SolveError::kInvalidProblem;
       result.detail = invalid;
       if (qp.horizon >= 0 && static_cast<int>(qp.stages.size()) >= qp.horizon + 1)
         solution.resize_like(qp);

@@ -1,4 +1,4 @@
-// The backend registry (controller.solver -> QpSolver) and the status names.
+// The backend registry (controller.solver -> QpSolver) and the status and error names.
 #include "quadmpc/solvers/ipopt_solver.hpp"
 #include "quadmpc/solvers/qp_solver.hpp"
 #include "quadmpc/solvers/riccati_solver.hpp"
@@ -11,7 +11,14 @@ std::string_view to_string(SolveStatus status) {
     case SolveStatus::kIterationLimit: return "iteration_limit";
     case SolveStatus::kInfeasible: return "infeasible";
     case SolveStatus::kNumericalError: return "numerical_error";
-    case SolveStatus::kInvalidProblem: return "invalid_problem";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(SolveError error) {
+  switch (error) {
+    case SolveError::kNone: return "none";
+    case SolveError::kInvalidProblem: return "invalid_problem";
   }
   return "unknown";
 }

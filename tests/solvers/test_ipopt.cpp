@@ -65,7 +65,8 @@ TEST(IpoptSolver, RegistryAndNames) {
   EXPECT_EQ(to_string(SolveStatus::kIterationLimit), "iteration_limit");
   EXPECT_EQ(to_string(SolveStatus::kInfeasible), "infeasible");
   EXPECT_EQ(to_string(SolveStatus::kNumericalError), "numerical_error");
-  EXPECT_EQ(to_string(SolveStatus::kInvalidProblem), "invalid_problem");
+  EXPECT_EQ(to_string(SolveError::kNone), "none");
+  EXPECT_EQ(to_string(SolveError::kInvalidProblem), "invalid_problem");
 }
 
 TEST(IpoptSolver, NanDataIsInvalidProblemNotAnException) {
@@ -76,18 +77,19 @@ TEST(IpoptSolver, NanDataIsInvalidProblemNotAnException) {
     qp.stages[3].A(2, 5) = std::nan("");
     SolveResult r;
     ASSERT_NO_THROW(r = solver->solve(qp, nullptr, sol));
-    EXPECT_EQ(r.status, SolveStatus::kInvalidProblem);
+    EXPECT_EQ(r.error, SolveError::kInvalidProblem);
+    EXPECT_FALSE(r.ok());
     EXPECT_NE(r.detail.find("stages[3].A"), std::string::npos) << r.detail;
     EXPECT_EQ(sol.x.size(), 11u);  // still sized for the caller
   }
   {
     ocp::OcpQp qp = example("unconstrained_N10").qp;
     qp.x0(0) = std::nan("");
-    EXPECT_EQ(solver->solve(qp, nullptr, sol).status, SolveStatus::kInvalidProblem);
+    EXPECT_EQ(solver->solve(qp, nullptr, sol).error, SolveError::kInvalidProblem);
   }
   {
     ocp::OcpQp qp;  // horizon 0, no stages
-    EXPECT_EQ(solver->solve(qp, nullptr, sol).status, SolveStatus::kInvalidProblem);
+    EXPECT_EQ(solver->solve(qp, nullptr, sol).error, SolveError::kInvalidProblem);
   }
   // The solver object is still usable afterwards.
   EXPECT_EQ(solver->solve(example("unconstrained_N10").qp, nullptr, sol).status,

@@ -408,20 +408,22 @@ TEST(Riccati, GarbageIsAnInvalidProblemNotACrash) {
 
   ocp::OcpQp qp = good;
   qp.stages[3].A(2, 2) = nan;
-  EXPECT_EQ(solver->solve(qp, nullptr, sol).status, SolveStatus::kInvalidProblem);
+  EXPECT_EQ(solver->solve(qp, nullptr, sol).error, SolveError::kInvalidProblem);
   qp = good;
   qp.x0(0) = nan;
-  EXPECT_EQ(solver->solve(qp, nullptr, sol).status, SolveStatus::kInvalidProblem);
+  EXPECT_EQ(solver->solve(qp, nullptr, sol).error, SolveError::kInvalidProblem);
   qp = good;
   qp.stages[5].g(0) = nan;
-  EXPECT_EQ(solver->solve(qp, nullptr, sol).status, SolveStatus::kInvalidProblem);
+  EXPECT_EQ(solver->solve(qp, nullptr, sol).error, SolveError::kInvalidProblem);
   qp = good;
   qp.terminal.level = nan;
-  EXPECT_EQ(solver->solve(qp, nullptr, sol).status, SolveStatus::kInvalidProblem);
+  EXPECT_EQ(solver->solve(qp, nullptr, sol).error, SolveError::kInvalidProblem);
   qp = good;
   qp.stages.resize(4);  // fewer stages than N + 1
   const SolveResult r = solver->solve(qp, nullptr, sol);
-  EXPECT_EQ(r.status, SolveStatus::kInvalidProblem);
+  EXPECT_EQ(r.error, SolveError::kInvalidProblem);
+  EXPECT_EQ(r.status, SolveStatus::kNumericalError);  // the default: nothing was solved
+  EXPECT_FALSE(r.ok());
   EXPECT_FALSE(r.detail.empty());
   // The solver is still usable afterwards.
   EXPECT_TRUE(solver->solve(good, nullptr, sol).ok());
@@ -458,7 +460,7 @@ TEST(Riccati, DataEqualToTheCachedPartsIsStillValidatedWhenItChanges) {
     const std::string expected = ocp::validate(bad);
     ASSERT_FALSE(expected.empty()) << i;
     const SolveResult r = solver->solve(bad, nullptr, sol);
-    EXPECT_EQ(r.status, SolveStatus::kInvalidProblem) << i;
+    EXPECT_EQ(r.error, SolveError::kInvalidProblem) << i;
     EXPECT_EQ(r.detail, expected) << i;
   }
 }

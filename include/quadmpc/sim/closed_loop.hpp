@@ -31,6 +31,7 @@ struct LogRow {
                                         ///< inflated by the vehicle radius [m]
   int halfplanes = 0;
   solvers::SolveStatus solver_status = solvers::SolveStatus::kSolved;
+  solvers::SolveError solver_error = solvers::SolveError::kNone;  ///< logged as the status if set
   int solver_iterations = 0;
   double solve_time_ms = 0.0;           ///< wall clock
   double kkt_residual = 0.0;

@@ -15,9 +15,17 @@ enum class SolveStatus {
   kIterationLimit,  ///< stopped at max_iterations (solution may be usable, not trusted)
   kInfeasible,      ///< hard constraints cannot hold
   kNumericalError,  ///< factorisation failed, NaN, or the backend reported trouble
-  kInvalidProblem,  ///< ill-formed data (ocp::validate failed)
 };
 std::string_view to_string(SolveStatus status);
+
+/// Whether the call itself failed, before any solve: kept apart from how a solve ended (as OSQP
+/// keeps its error codes apart from its solver status). Not an exception either: the control
+/// loop handles it like any failed solve.
+enum class SolveError {
+  kNone,            ///< the call ran; status says how the solve ended
+  kInvalidProblem,  ///< ill-formed data (ocp::validate failed): nothing was solved
+};
+std::string_view to_string(SolveError error);
 
 struct SolverSettings {
   int max_iterations = 100;
@@ -26,14 +34,16 @@ struct SolverSettings {
   bool verbose = false;
 };
 
+/// What one solve() call returns.
 struct SolveResult {
+  SolveError error = SolveError::kNone;  ///< not kNone: nothing was solved, status is the default
   SolveStatus status = SolveStatus::kNumericalError;
   int iterations = 0;
   double objective = 0.0;
   double solve_time_ms = 0.0;    ///< wall time inside solve() [ms]
   ocp::KktResiduals residuals;   ///< computed by ocp::kkt_residuals on the returned solution
-  std::string detail;            ///< backend-specific status text
-  bool ok() const { return status == SolveStatus::kSolved; }
+  std::string detail;            ///< backend-specific status text (or what is ill-formed)
+  bool ok() const { return error == SolveError::kNone && status == SolveStatus::kSolved; }
 };
 
 class QpSolver {

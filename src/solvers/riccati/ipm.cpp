@@ -51,7 +51,7 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
   compare_cached(qp);
   const std::string problem = ocp::validate(qp, checked_);
   if (!problem.empty()) {
-    result.status = SolveStatus::kInvalidProblem;
+    result.error = SolveError::kInvalidProblem;
     result.detail = problem;
     if (qp.horizon >= 0 && static_cast<int>(qp.stages.size()) >= qp.horizon + 1) {
       solution.resize_like(qp);
