@@ -1,6 +1,6 @@
-// The riccati backend: the shared QP library (status, KKT residuals, each example's property,
-// agreement with Ipopt on the first input), unconstrained = finite-horizon LQR, own cases for
-// every constraint kind, seeded random QPs, warm start, iteration limit and bad input.
+// The riccati backend's own cases (the shared QP library is test_backend_library.cpp):
+// unconstrained = finite-horizon LQR, every constraint kind, seeded random QPs, warm start,
+// iteration limit and bad input.
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -14,17 +14,15 @@
 
 #include "quadmpc/solvers/qp_solver.hpp"
 #include "quadmpc/solvers/riccati_solver.hpp"
-#include "solvers/qp_examples.hpp"
+#include "solvers/kkt_expect.hpp"
 #include "solvers/test_riccati_problems.hpp"
 
 namespace quadmpc::solvers {
 namespace {
 
 // The riccati backend's tolerance is relative to the cost gradients and multipliers (like
-// test::residual_scale); 1e-8 is the default of SolverSettings and what the loop uses. Ipopt,
-// the reference, runs at 1e-10.
+// test::residual_scale); 1e-8 is the default of SolverSettings and what the loop uses.
 constexpr double kRiccatiTol = 1e-8;
-constexpr double kIpoptTol = 1e-10;
 // KKT residuals relative to test::residual_scale (1 + largest cost term or multiplier).
 constexpr double kRelativeKktTol = 1e-7;
 
@@ -37,67 +35,8 @@ SolverSettings tight_settings() {
 
 void expect_kkt(const ocp::OcpQp& qp, const ocp::OcpSolution& sol, const SolveResult& result,
                 double rel_tol = kRelativeKktTol) {
-  const double scale = test::residual_scale(qp, sol);
-  const ocp::KktResiduals r = ocp::kkt_residuals(qp, sol);
-  EXPECT_LE(r.stationarity, rel_tol * scale);
-  EXPECT_LE(r.primal, rel_tol * scale);
-  EXPECT_LE(r.dual, rel_tol * scale);
-  EXPECT_LE(r.complementarity, rel_tol * scale);
-  EXPECT_DOUBLE_EQ(result.residuals.max(), r.max());
-  EXPECT_NEAR(result.objective, ocp::objective(qp, sol), 1e-12 * (1 + std::abs(result.objective)));
+  test::expect_kkt(qp, sol, result, rel_tol);
 }
-
-// ----------------------------------------------------------------------------------------
-// The shared library, against Ipopt where it solves.
-
-class RiccatiLibrary : public ::testing::TestWithParam<test::QpExample> {};
-
-TEST_P(RiccatiLibrary, SolvesAndAgreesWithIpopt) {
-  const test::QpExample& ex = GetParam();
-  auto solver = make_riccati_solver(tight_settings());
-  ASSERT_NE(solver, nullptr);
-  EXPECT_EQ(solver->name(), "riccati");
-  ocp::OcpSolution sol;
-  SolveResult result;
-  ASSERT_NO_THROW(result = solver->solve(ex.qp, nullptr, sol));
-  RecordProperty("iterations", result.iterations);
-  if (ex.expected_status != SolveStatus::kSolved) {
-    EXPECT_EQ(result.status, ex.expected_status) << result.detail;
-    return;
-  }
-  ASSERT_EQ(result.status, SolveStatus::kSolved) << result.detail;
-  expect_kkt(ex.qp, sol, result);
-  const double u0_tol = 1e-5;
-  if (ex.check) {
-    EXPECT_EQ(ex.check(ex.qp, sol), "");
-  }
-  if (ex.unconstrained) {
-    const test::LqrReference lqr = test::lqr_reference(ex.qp);
-    for (int k = 0; k < ex.qp.horizon; ++k) {
-      EXPECT_LT((sol.u[k] - lqr.u[k]).lpNorm<Eigen::Infinity>(), 1e-8) << "k = " << k;
-    }
-  }
-
-  SolverSettings ipopt_settings;
-  ipopt_settings.tolerance = kIpoptTol;
-  auto ipopt = make_solver(SolverKind::kIpopt, ipopt_settings);
-  ASSERT_NE(ipopt, nullptr);
-  ocp::OcpSolution ref;
-  const SolveResult ref_result = ipopt->solve(ex.qp, nullptr, ref);
-  if (ref_result.status != SolveStatus::kSolved) {
-    GTEST_SKIP() << "no Ipopt reference: " << ref_result.detail;
-  }
-  const double u_scale = std::max(1.0, ref.u[0].lpNorm<Eigen::Infinity>());
-  EXPECT_LE((sol.u[0] - ref.u[0]).lpNorm<Eigen::Infinity>(), u0_tol * u_scale)
-      << "riccati u0 " << sol.u[0].transpose() << "\nipopt   u0 " << ref.u[0].transpose();
-  EXPECT_NEAR(result.objective, ref_result.objective, u0_tol * (1 + std::abs(ref_result.objective)));
-  std::printf("  %-40s riccati %2d it %7.3f ms | ipopt %3d it %7.2f ms\n", ex.name.c_str(),
-              result.iterations, result.solve_time_ms, ref_result.iterations,
-              ref_result.solve_time_ms);
-}
-
-INSTANTIATE_TEST_SUITE_P(AllExamples, RiccatiLibrary, ::testing::ValuesIn(test::all_qp_examples()),
-                         [](const auto& info) { return info.param.name; });
 
 // ----------------------------------------------------------------------------------------
 // Unconstrained = finite-horizon LQR, computed here by the textbook recursion.
