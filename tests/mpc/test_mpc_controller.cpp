@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "quadmpc/design/riccati.hpp"
 #include "quadmpc/model/linear_model.hpp"
 #include "quadmpc/mpc/mpc_controller.hpp"
@@ -98,4 +100,20 @@ TEST(MpcController, HalfplaneHoldsAndFailingSolveFallsBack) {
   EXPECT_EQ(f.source, mpc::InputSource::kLqr);
   EXPECT_TRUE(f.u.allFinite());
   EXPECT_TRUE(((f.u - mm.u_ub).array() <= 1e-12).all());
+}
+
+TEST(MpcController, InvalidProblemIsAFailedSolveNotACrash) {
+  // A NaN estimate makes the QP ill-formed: the solver reports SolveError::kInvalidProblem (no
+  // status of a solve), and the controller falls back like for any failed solve.
+  mpc::MpcModel mm = paper_mpc_model();
+  mpc::MpcController c(mm, SolverKind::kRiccati, solvers::SolverSettings{});
+  mpc::MpcInput in;
+  in.x_hat(0) = std::numeric_limits<double>::quiet_NaN();
+  mpc::MpcOutput out;
+  ASSERT_NO_THROW(out = c.step(in));
+  EXPECT_EQ(out.result.error, solvers::SolveError::kInvalidProblem) << out.result.detail;
+  EXPECT_FALSE(out.result.ok());
+  EXPECT_GE(out.failed_solves, 1);
+  EXPECT_EQ(out.source, mpc::InputSource::kLqr);
+  EXPECT_TRUE(out.u.allFinite());
 }
