@@ -70,7 +70,9 @@ void append_csv_row(std::string& out, const LogRow& r) {
   num(r.target_exact ? 1 : 0);
   num(r.clearance);
   num(r.halfplanes);
-  text(solvers::to_string(r.solver_status));
+  // One column: an invalid problem reads "invalid_problem" there as it did as a status.
+  text(r.solver_error != solvers::SolveError::kNone ? solvers::to_string(r.solver_error)
+                                                    : solvers::to_string(r.solver_status));
   num(r.solver_iterations);
   num(r.solve_time_ms);
   num(r.kkt_residual);
