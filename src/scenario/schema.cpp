@@ -81,21 +81,9 @@ class JsonSchemaWriter {
     }
   }
   template <class T, std::size_t N>
-  void numbers(std::string_view name, const std::array<T*, N>& v, const FieldMeta& m) {
-    Json item{{"type", "number"}};
-    add_check(item, m.check);
-    Json d = Json::array();
-    for (T* x : v) d.push_back(*x);
-    put(name, fixed_array(item, N), m, d);
-  }
+  void numbers(std::string_view name, const std::array<T*, N>& v, const FieldMeta& m) { list_of("number", name, v, m); }
   template <class T, std::size_t N>
-  void integers(std::string_view name, const std::array<T*, N>& v, const FieldMeta& m) {
-    Json item{{"type", "integer"}};
-    add_check(item, m.check);
-    Json d = Json::array();
-    for (T* x : v) d.push_back(*x);
-    put(name, fixed_array(item, N), m, d);
-  }
+  void integers(std::string_view name, const std::array<T*, N>& v, const FieldMeta& m) { list_of("integer", name, v, m); }
   void poles(std::string_view name, const std::vector<std::complex<double>>& v, const FieldMeta& m) {
     // A real pole strictly inside the unit circle, or a [re, im] pair (its modulus is checked by
     // the loader).
@@ -140,6 +128,15 @@ class JsonSchemaWriter {
   }
 
  private:
+  /// A fixed-length list of `type` ("number", "integer"), the check on each element.
+  template <class T, std::size_t N>
+  void list_of(const char* type, std::string_view name, const std::array<T*, N>& v, const FieldMeta& m) {
+    Json item{{"type", type}};
+    add_check(item, m.check);
+    Json d = Json::array();
+    for (T* x : v) d.push_back(*x);
+    put(name, fixed_array(item, N), m, d);
+  }
   template <class Default>
   void put(std::string_view name, Json j, const FieldMeta& m, const Default& value) {
     j["description"] = with_unit(m);

@@ -25,21 +25,6 @@ constexpr std::uint64_t kTiltStream = 2;
 constexpr std::uint64_t kFaultStream = 3;
 constexpr std::uint64_t kWindStream = 5;
 
-/// The planner's settings from the scenario and its design.
-planner::PlannerSettings planner_settings(const Scenario& s, const ControllerDesign& d) {
-  planner::PlannerSettings p;
-  p.inflation = d.inflation;
-  p.random_tilt = s.controller.random_tilt;
-  p.switch_margin = s.controller.stage2_switch_margin;
-  p.terminal_level = s.controller.stage2_terminal_level;
-  p.max_tilt = s.controller.max_tilt;
-  p.P = d.dare.P;
-  p.K = d.dare.K;
-  p.u_lb = d.u_lb;
-  p.u_ub = d.u_ub;
-  return p;
-}
-
 /// The rotor forces [N] for the input deviation u: hover + u, within [0, m g / 2] (the MPC's
 /// bounds; tilt compensation can push past them, and a rotor cannot).
 InputVector rotor_forces(const InputVector& u, double hover, bool tilt_compensation, const StateVector& x_hat) {

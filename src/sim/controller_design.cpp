@@ -84,6 +84,20 @@ ControllerDesign design_controller(const Scenario& s, const KeyLocations& where)
   return d;
 }
 
+planner::PlannerSettings planner_settings(const Scenario& s, const ControllerDesign& d) {
+  planner::PlannerSettings p;
+  p.inflation = d.inflation;
+  p.random_tilt = s.controller.random_tilt;
+  p.switch_margin = s.controller.stage2_switch_margin;
+  p.terminal_level = s.controller.stage2_terminal_level;
+  p.max_tilt = s.controller.max_tilt;
+  p.P = d.dare.P;
+  p.K = d.dare.K;
+  p.u_lb = d.u_lb;
+  p.u_ub = d.u_ub;
+  return p;
+}
+
 mpc::MpcModel mpc_model(const ControllerDesign& d, const ControllerConfig& cfg) {
   mpc::MpcModel mm;
   mm.A = d.discrete.A;

@@ -16,19 +16,7 @@ namespace {
 struct PaperForest {
   Scenario s = default_scenario();  // the paper forest
   sim::ControllerDesign d = sim::design_controller(s);
-  planner::PlannerSettings settings() const {
-    planner::PlannerSettings p;
-    p.inflation = d.inflation;
-    p.random_tilt = s.controller.random_tilt;
-    p.switch_margin = s.controller.stage2_switch_margin;
-    p.terminal_level = s.controller.stage2_terminal_level;
-    p.max_tilt = s.controller.max_tilt;
-    p.P = d.dare.P;
-    p.K = d.dare.K;
-    p.u_lb = d.u_lb;
-    p.u_ub = d.u_ub;
-    return p;
-  }
+  planner::PlannerSettings settings() const { return sim::planner_settings(s, d); }
 };
 
 TEST(ObstaclePlanner, Stage1IsTheTiltedConvexificationAndTheProjectedGoal) {

@@ -10,6 +10,7 @@
 #include "quadmpc/model/linear_model.hpp"
 #include "quadmpc/mpc/mpc_controller.hpp"
 #include "quadmpc/observer/luenberger.hpp"
+#include "quadmpc/planner/obstacle_planner.hpp"
 #include "quadmpc/plant/quadrotor.hpp"
 #include "quadmpc/scenario/loader.hpp"
 #include "quadmpc/scenario/scenario.hpp"
@@ -48,5 +49,9 @@ ControllerDesign design_controller(const Scenario& s, const KeyLocations& where 
 /// The MPC's data from a design and the scenario's controller settings (weights, bounds,
 /// horizons, soft penalty): what MpcController is built from.
 mpc::MpcModel mpc_model(const ControllerDesign& d, const ControllerConfig& cfg);
+
+/// The obstacle planner's settings from the scenario's controller keys and the design (inflation,
+/// DARE P and K, input bounds).
+planner::PlannerSettings planner_settings(const Scenario& s, const ControllerDesign& d);
 
 }  // namespace quadmpc::sim
