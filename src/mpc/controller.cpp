@@ -27,6 +27,7 @@ ControlOutput LqrController::step(const ControlInput& in) {
   ControlOutput out;
   out.u = lqr_law(model_, in);
   out.source = InputSource::kLqr;
+  out.solved_qp = false;
   return out;
 }
 

@@ -118,6 +118,7 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
     const mpc::ControlOutput out = controller->step(in);
     row.solver_status = out.result.status;
     row.solver_error = out.result.error;
+    row.solved_qp = out.solved_qp;
     row.solver_iterations = out.result.iterations;
     row.solve_time_ms = out.result.solve_time_ms;
     row.kkt_residual = out.result.residuals.max();

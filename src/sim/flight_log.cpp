@@ -71,8 +71,9 @@ void append_csv_row(std::string& out, const LogRow& r) {
   num(r.clearance);
   num(r.halfplanes);
   // One column: an invalid problem reads "invalid_problem" there as it did as a status.
-  text(r.solver_error != solvers::SolveError::kNone ? solvers::to_string(r.solver_error)
-                                                    : solvers::to_string(r.solver_status));
+  text(!r.solved_qp ? std::string_view("none")
+       : r.solver_error != solvers::SolveError::kNone ? solvers::to_string(r.solver_error)
+                                                      : solvers::to_string(r.solver_status));
   num(r.solver_iterations);
   num(r.solve_time_ms);
   num(r.kkt_residual);

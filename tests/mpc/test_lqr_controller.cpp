@@ -42,6 +42,7 @@ TEST(LqrController, AppliesTheClippedYawFreeLqrLawAboutTheTarget) {
     EXPECT_TRUE(out.u.isApprox(u, 1e-14)) << out.u.transpose() << " vs " << u.transpose();
     EXPECT_EQ(out.source, InputSource::kLqr);
     EXPECT_FALSE(out.fallback);  // its own law, not a fallback
+    EXPECT_FALSE(out.solved_qp);
     EXPECT_EQ(out.result.iterations, 0);
     EXPECT_EQ(controller->last_qp(), nullptr);
   }

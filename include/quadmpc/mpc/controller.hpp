@@ -54,7 +54,8 @@ struct ControlOutput {
   InputVector u = InputVector::Zero();  ///< input deviation to apply [N], always finite
   InputSource source = InputSource::kOptimal;
   bool fallback = false;                ///< the input did not come from the controller's own law
-  solvers::SolveResult result;          ///< of the (last) solve this step (none: iterations 0)
+  bool solved_qp = true;                ///< false: the controller solved no QP (result is empty)
+  solvers::SolveResult result;          ///< of the (last) solve this step
   bool terminal_relaxed = false;        ///< stage 2 solve retried without the terminal set
   int failed_solves = 0;                ///< solves this step that were not usable (bad status, or
                                         ///< a "solved" answer that was non-finite or misshapen)

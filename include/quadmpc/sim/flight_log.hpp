@@ -32,6 +32,7 @@ struct LogRow {
   int halfplanes = 0;
   solvers::SolveStatus solver_status = solvers::SolveStatus::kSolved;
   solvers::SolveError solver_error = solvers::SolveError::kNone;  ///< logged as the status if set
+  bool solved_qp = true;                ///< false: no QP this step, status logged as "none"
   int solver_iterations = 0;
   double solve_time_ms = 0.0;           ///< wall clock
   double kkt_residual = 0.0;
