@@ -304,7 +304,7 @@ def solve_times(log, summary, scn, outdir, fmt):
                            (np.percentile(v, 95), "p95", "--"), (hi, "max", "-.")):
             ax.axvline(q, color="k", ls=ls, lw=1.1, label=f"{lab} {q:.3g} ms")
         ax.legend(loc="upper right")
-    bad = sum(1 for s in log["solver_status"] if s != "solved")
+    bad = sum(1 for s in log["solver_status"] if s not in ("solved", "none"))  # none: no QP (lqr)
     ax.set_xlabel("solve time per control step [ms]" + (" (log scale)" if ok.any() and log_scale else ""))
     ax.set_ylabel("steps")
     ax.set_title(f"Per-step solve time (wall clock): {scn.name}, {log.n} steps, {bad} not 'solved', "
