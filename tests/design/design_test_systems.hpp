@@ -1,6 +1,6 @@
 #pragma once
 // Test systems for the design tests, built here by hand so these tests do not depend on the
-// model component (PAPER_NOTES "Controller model" Jacobians at hover, Luukkonen parameters).
+// model component (docs/model.md Jacobians at hover, Luukkonen parameters).
 #include <Eigen/Core>
 #include <unsupported/Eigen/MatrixFunctions>
 

@@ -87,7 +87,7 @@ TEST(Dare, RandomStabilisableTenByFour) {
 }
 
 TEST(Dare, HoverModelPaperWeights) {
-  // Q = I, R = 0.02 I (PAPER_NOTES "Costs") on both discretisations of the hover model.
+  // Q = I, R = 0.02 I (docs/model.md) on both discretisations of the hover model.
   for (const bool zoh : {false, true}) {
     StateMatrix A;
     InputMatrix B;

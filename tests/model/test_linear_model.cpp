@@ -51,7 +51,7 @@ TEST(LinearModel, JacobiansMatchFiniteDifferencesAtHoverAndAway) {
 }
 
 TEST(LinearModel, HoverModelHasTheCorrectedPaperStructure) {
-  // PAPER_NOTES "Correct continuous Jacobians at hover": derived by AD, checked entry by entry.
+  // docs/model.md: derived by AD, checked entry by entry.
   const auto prm = params();
   const ContinuousModel c = linearize_at_hover(prm);
   using namespace state_index;

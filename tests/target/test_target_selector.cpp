@@ -18,7 +18,7 @@ constexpr double kMass = 0.468, kArm = 0.225, kIxx = 4.856e-3, kIyy = 4.856e-3;
 constexpr double kG = 9.81, kDt = 0.1, kMaxTilt = 0.5;
 namespace si = state_index;
 
-// Continuous hover Jacobians (PAPER_NOTES "Correct continuous Jacobians at hover").
+// Continuous hover Jacobians (docs/model.md).
 void hover_jacobians(StateMatrix& Ac, InputMatrix& Bc) {
   Ac.setZero();
   Bc.setZero();

@@ -3,7 +3,7 @@
 //
 // Plant (simulation truth), 12 states, world frame W, body frame B:
 //   [p_W (3) m, v_W (3) m/s, eta = (phi, theta, psi) (3) rad, omega_B = (p, q, r) (3) rad/s]
-// Controller model, 10 states (yaw dropped, paper Sec. II / PAPER_NOTES "Controller model"):
+// Controller model, 10 states (yaw dropped, paper Sec. II / docs/model.md):
 //   s = [x, y, z, vx, vy, vz, phi, theta, phidot, thetadot]
 // Inputs: 4 rotor forces F1..F4 [N] for the plant; the controller uses the deviation
 //   u = F - m g / 4 [N].

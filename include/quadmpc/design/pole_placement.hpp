@@ -1,6 +1,6 @@
 #pragma once
 // Pole placement for the disturbance observer on the augmented model [s; d]
-// (PAPER_NOTES "Disturbance, noise, observer": eig(A_aug - L C_aug) at the paper's 13 values,
+// (docs/model.md: eig(A_aug - L C_aug) at the paper's 13 values,
 // multi-output, computed on the dual system).
 #include <Eigen/Core>
 #include <complex>

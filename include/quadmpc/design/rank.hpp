@@ -1,5 +1,5 @@
 #pragma once
-// Numerical ranks for the structural checks of PAPER_NOTES "Observability":
+// Numerical ranks for the structural checks of docs/model.md:
 // (A, C) observable and rank [[I - A, -B_d], [C, C_d]] = n + n_d (Hautus).
 #include <Eigen/Core>
 

@@ -1,6 +1,6 @@
 #pragma once
 // Discrete algebraic Riccati equation for the terminal cost V_f = e'Pe and the LQR gain
-// (PAPER_NOTES "Two stages": P from the DARE of (A, B, Q, R)).
+// (docs/model.md: P from the DARE of (A, B, Q, R)).
 #include <Eigen/Core>
 #include <string>
 

@@ -1,6 +1,6 @@
 #pragma once
 // The largest ellipsoidal terminal set {e : e'Pe <= c} inside the linear constraints on the
-// deviation e = s - s_r (PAPER_NOTES "Terminal set size"). For a row a'e <= b with b >= 0,
+// deviation e = s - s_r (docs/model.md). For a row a'e <= b with b >= 0,
 //   max_{e'Pe <= c} a'e = sqrt(c a'P^-1 a),  so  c_max = min_i b_i^2 / (a_i'P^-1 a_i),
 // attained at e* = sqrt(c) P^-1 a / sqrt(a'P^-1 a).
 #include <Eigen/Core>

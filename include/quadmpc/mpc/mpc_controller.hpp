@@ -1,5 +1,5 @@
 #pragma once
-// The two-stage MPC of the paper (Sec. III, PAPER_NOTES "Two stages"): builds the stage-wise
+// The two-stage MPC of the paper (Sec. III, docs/model.md): builds the stage-wise
 // QP for the current estimate, target and free region, solves it with the configured backend,
 // and falls back (shifted previous plan, then LQR about the target) when a solve fails.
 #include <memory>

@@ -1,6 +1,6 @@
 #pragma once
 // Luenberger observer of the 10 model states and the 3-axis wind on the augmented model
-// (PAPER_NOTES "Disturbance, noise, observer"):
+// (docs/model.md):
 //   [s; d]+ = A_aug [s; d] + B_aug u + L (y - C_aug [s; d]),
 //   A_aug = [[A, B_d], [0, I3]], B_aug = [B; 0], C_aug = [I10, 0] (C = I, C_d = 0).
 // The paper writes the predictor form; we run the same observer in its current-estimate form so

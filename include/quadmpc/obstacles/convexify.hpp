@@ -1,5 +1,5 @@
 #pragma once
-// Obstacle convexification (PAPER_NOTES "Constraints"): each inflated vertical cylinder is
+// Obstacle convexification (docs/model.md): each inflated vertical cylinder is
 // replaced by the halfplane tangent to it on the drone's side, its normal tilted by a small
 // seeded random angle to break the drone / obstacle / goal alignment deadlock.
 #include <span>

@@ -1,6 +1,6 @@
 #pragma once
 // The convex free region of one control step: an intersection of halfplanes on the horizontal
-// position (PAPER_NOTES "Constraints"), stored in fixed capacity so the loop never allocates.
+// position (docs/model.md), stored in fixed capacity so the loop never allocates.
 #include <algorithm>
 #include <array>
 #include <cassert>

@@ -1,6 +1,6 @@
 #pragma once
 // Exact Euclidean projection of a goal onto the free region (the intermediate goal of
-// PAPER_NOTES "Constraints"), by enumeration of the 2-D candidates: the goal, its projection
+// docs/model.md), by enumeration of the 2-D candidates: the goal, its projection
 // onto each line, each pairwise vertex. In 2-D the minimiser is always one of them, so the
 // answer is exact (no iteration, no tolerance on optimality).
 #include <array>

@@ -1,5 +1,5 @@
 #pragma once
-// The simulation truth: the 12-state nonlinear rigid body of PAPER_NOTES "Models", "+" layout.
+// The simulation truth: the 12-state nonlinear rigid body of docs/model.md ("Plant"), "+" layout.
 //   m dv_W/dt = R(eta) [0, 0, F1+F2+F3+F4] - [0, 0, m g] + m a_wind
 //   I domega_B/dt = tau - omega_B x (I omega_B),  tau = [L(F2-F4), L(F3-F1), kappa(F1-F2+F3-F4)]
 //   deta/dt = W(eta) omega_B,  ZYX Euler angles, R = Rz(psi) Ry(theta) Rx(phi)

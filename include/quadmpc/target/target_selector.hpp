@@ -1,5 +1,5 @@
 #pragma once
-// Offset-free target selector (PAPER_NOTES "Target selector"): the steady state (x_r, u_r) that
+// Offset-free target selector (docs/model.md): the steady state (x_r, u_r) that
 // holds the tracked position H x_r = r against the estimated disturbance d_hat,
 //   min u_r'u_r  s.t.  (I - A) x_r - B u_r = B_d d_hat,  H x_r = r,  E u_r = 0,
 //                      x_lb <= x_r <= x_ub,  u_lb <= u_r <= u_ub,
