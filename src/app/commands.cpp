@@ -73,7 +73,12 @@ nlohmann::json analysis_json(const Scenario& s, const sim::ControllerDesign& d) 
   j["controllability_rank"] = d.controllability_rank;
   j["observability_rank"] = d.observer.observability_rank;
   j["hautus_rank"] = d.observer.hautus_rank;
+  j["observer_design"] = std::string(enum_name(s.observer.design));
   j["observer_gain"] = matrix_json(d.observer.L);
+  j["observer_process_covariance"] = matrix_json(d.process_covariance);
+  j["observer_measurement_covariance"] = matrix_json(d.measurement_covariance);
+  if (s.observer.design == ObserverDesignMethod::kKalman)
+    j["observer_error_covariance"] = matrix_json(d.observer.error_covariance);
   nlohmann::json eig = nlohmann::json::array();
   for (const auto& z : d.observer.achieved) eig.push_back({z.real(), z.imag()});
   j["observer_eigenvalues"] = eig;
@@ -114,6 +119,10 @@ std::string analysis_text(const Scenario& s, const sim::ControllerDesign& d) {
     if (z.imag() != 0.0) o << (z.imag() > 0 ? "+" : "") << fmt(z.imag(), 5) << "i";
   }
   o << "\n  largest eigenvalue error: " << d.observer.max_eigenvalue_error << "\n";
+  if (s.observer.design == ObserverDesignMethod::kKalman)
+    o << "  Kalman design: W = diag(" << d.process_covariance(0, 0) << " x 10, " << d.process_covariance(12, 12)
+      << " x 3) per period, V = diag(" << d.measurement_covariance(0, 0) << " x 3, " << d.measurement_covariance(3, 3)
+      << " x 7)\n";
   o << "  terminal set e'Pe <= c: c = " << d.terminal_level << ", c_max = " << d.terminal_at_goal.c_max
     << " (binding: " << d.terminal_at_goal.binding << ", at the final goal)\n";
   return o.str();

@@ -53,9 +53,16 @@ ControllerDesign design_controller(const Scenario& s, const KeyLocations& where)
     throw where.error("controller.weights", "no stabilising Riccati solution for these weights (" + d.dare.error + ")");
   }
 
-  d.observer = observer::design_observer(d.discrete, s.observer.eigenvalues, s.observer.design);
-  if (!d.observer.ok && s.observer.type == EstimatorKind::kLuenberger)  // the gain the loop will run
+  d.process_covariance = observer::process_covariance(s.observer.kalman, c.dt);
+  d.measurement_covariance = observer::measurement_covariance(s.noise_position_std, s.noise_other_std);
+  d.observer = s.observer.design == ObserverDesignMethod::kKalman
+                   ? observer::design_kalman(d.discrete, d.process_covariance, d.measurement_covariance)
+                   : observer::design_observer(d.discrete, s.observer.eigenvalues, s.observer.design);
+  if (!d.observer.ok && s.observer.type == EstimatorKind::kLuenberger) {  // the gain the loop will run
+    if (s.observer.design == ObserverDesignMethod::kKalman)
+      throw where.error("observer.kalman", "Kalman design failed (" + d.observer.error + ")");
     throw where.error("observer.eigenvalues", "pole placement failed (" + d.observer.error + ")");
+  }
 
   const double hover = d.params.hover_force();
   d.u_lb = InputVector::Constant(-hover);  // rotor force >= 0

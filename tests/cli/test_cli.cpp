@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -248,6 +249,31 @@ TEST(Cli, SchemaPrintsTheJsonSchemaAndTheKeyTable) {
   EXPECT_EQ(md.status, 0) << md.err;
   EXPECT_EQ(md.out.rfind("| key | type | unit | default | constraint | meaning |\n", 0), 0u);
   EXPECT_NE(md.out.find("| `controller.dt` | number | s | `0.1` | in (0, 1] |"), std::string::npos);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Cli, AnalyzeJsonPrintsTheKalmanCovariancesAndGain) {
+  const Result r = run("analyze --json --set observer.design=kalman --set noise.position_std=0.05");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("observer_design"), "kalman");
+  const auto& W = j.at("observer_process_covariance");
+  const auto& V = j.at("observer_measurement_covariance");
+  const auto& L = j.at("observer_gain");
+  ASSERT_EQ(W.size(), 13u);
+  ASSERT_EQ(W[0].size(), 13u);
+  ASSERT_EQ(V.size(), 10u);
+  ASSERT_EQ(V[0].size(), 10u);
+  ASSERT_EQ(L.size(), 13u);
+  ASSERT_EQ(L[0].size(), 10u);
+  EXPECT_DOUBLE_EQ(V[0][0].get<double>(), 0.05 * 0.05);
+  EXPECT_DOUBLE_EQ(V[5][5].get<double>(), 1e-8);  // the floor (1e-4)^2 for a noise of 0
+  EXPECT_DOUBLE_EQ(W[12][12].get<double>(), 0.05 * 0.05 * 0.1);
+  // Predictor form: every eigenvalue of A_aug - L C inside the unit circle.
+  for (const auto& z : j.at("observer_eigenvalues")) EXPECT_LT(std::hypot(z[0].get<double>(), z[1].get<double>()), 1.0);
 }
 
 }  // namespace

@@ -46,6 +46,7 @@ struct ObserverDesign {
   double max_eigenvalue_error = 0.0;           ///< against the requested ones
   int observability_rank = 0;                  ///< rank of (A, C) observability matrix
   int hautus_rank = 0;                         ///< rank [[I - A, -B_d], [C, C_d]] (13 wanted)
+  AugmentedMatrix error_covariance = AugmentedMatrix::Zero();  ///< kalman: P of the predicted error
   bool ok = false;
   std::string error;
 };

@@ -24,12 +24,34 @@ struct EnumNames<EstimatorKind> {
 enum class ObserverDesignMethod {
   kPlace,      ///< SLICOT SB01BD multi-input placement on the dual (the paper's `place`)
   kDecoupled,  ///< per-axis structure: the wind estimate corrects from velocity innovations only
+  kKalman,     ///< the steady-state Kalman filter of the augmented model (the eigenvalues are unused)
 };
 
 template <>
 struct EnumNames<ObserverDesignMethod> {
-  static constexpr std::array<std::pair<std::string_view, ObserverDesignMethod>, 2> kNames{
-      {{"place", ObserverDesignMethod::kPlace}, {"decoupled", ObserverDesignMethod::kDecoupled}}};
+  static constexpr std::array<std::pair<std::string_view, ObserverDesignMethod>, 3> kNames{
+      {{"place", ObserverDesignMethod::kPlace}, {"decoupled", ObserverDesignMethod::kDecoupled},
+       {"kalman", ObserverDesignMethod::kKalman}}};
+};
+
+/// The process noise the Kalman design assumes (observer.kalman.*); the measurement noise is the
+/// scenario's noise.* (observer/kalman.hpp).
+struct KalmanConfig {
+  double state_std = 1e-3;  ///< per-period process noise std on each model state [SI unit of each]
+  double wind_rate = 0.05;  ///< random-walk rate of the wind [m/s^2 per sqrt(s)]
+
+  /// The observer.kalman.* keys (common/fields.hpp).
+  template <class Archive, class Self>
+  static void fields(Archive& a, Self& k) {
+    a.number("state_std", k.state_std,
+             {.check = Check::positive(),
+              .doc = "std of the process noise on each of the 10 model states per control period, in the SI unit "
+                     "of each (W's first 10 diagonal entries are its square)"});
+    a.number("wind_rate", k.wind_rate,
+             {.unit = "m/s^2/sqrt(s)", .check = Check::positive(),
+              .doc = "random-walk rate of the wind: its std grows by wind_rate sqrt(dt) per period (W's last 3 "
+                     "diagonal entries are wind_rate^2 dt)"});
+  }
 };
 
 struct ObserverConfig {
@@ -38,6 +60,7 @@ struct ObserverConfig {
   /// 13 desired eigenvalues of A_aug - L C_aug (paper's values); complex ones in conjugate pairs.
   std::vector<std::complex<double>> eigenvalues{-0.1, -0.1, -0.1, -0.03, -0.03, -0.03, 0.3,
                                                 0.3,  0.6,  0.6,  -0.05, -0.05, -0.05};
+  KalmanConfig kalman;  ///< process noise of observer.design: kalman
 
   /// The observer.* keys (common/fields.hpp).
   template <class Archive, class Self>
@@ -50,10 +73,12 @@ struct ObserverConfig {
              .note = "each abs(lambda) < 1; a complex entry must be followed immediately by its conjugate",
              .items = kAugmented});
     a.choice("design", o.design,
-             {.doc = "how the gain is chosen: SLICOT SB01BD on the dual (`place`, like the paper), or the "
+             {.doc = "how the gain is chosen: SLICOT SB01BD on the dual (`place`, like the paper), the "
                      "per-axis gain whose wind estimate uses velocity innovations only (`decoupled`, see "
-                     "docs/model.md)",
+                     "docs/model.md), or the steady-state Kalman filter of the augmented model from noise.* and "
+                     "observer.kalman.* (`kalman`: the eigenvalues are then not used)",
               .note = "`decoupled`: at most 3 complex pairs"});
+    a.group("kalman", o.kalman, "the process noise of the Kalman design");
   }
 };
 

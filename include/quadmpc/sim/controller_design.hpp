@@ -9,6 +9,7 @@
 #include "quadmpc/design/terminal_set.hpp"
 #include "quadmpc/model/linear_model.hpp"
 #include "quadmpc/mpc/mpc_controller.hpp"
+#include "quadmpc/observer/kalman.hpp"
 #include "quadmpc/observer/luenberger.hpp"
 #include "quadmpc/planner/obstacle_planner.hpp"
 #include "quadmpc/plant/quadrotor.hpp"
@@ -26,6 +27,8 @@ struct ControllerDesign {
   design::DareResult dare;                        ///< P, K (u = -K e), residual
   int controllability_rank = 0;                   ///< of (A, B), 10 wanted
   observer::ObserverDesign observer;              ///< L, achieved eigenvalues, Hautus rank
+  observer::ProcessCovariance process_covariance;          ///< W of the Kalman design (observer.kalman.*)
+  observer::MeasurementCovariance measurement_covariance;  ///< V of the Kalman design (noise.*, floored)
   StateVector x_lb, x_ub;                         ///< tilt bounds on phi, theta [rad]
   InputVector u_lb, u_ub;                         ///< rotor force deviation bounds [N]
   double inflation = 0.0;                         ///< vehicle radius + margin [m]

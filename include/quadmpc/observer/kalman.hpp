@@ -1,0 +1,41 @@
+#pragma once
+// The steady-state Kalman filter of the augmented model (state + wind), as an observer gain
+// (observer.design: kalman). Its covariance P (of the predicted error) is the stabilising solution
+// of the filter Riccati equation
+//   P = A P A' - A P C' (C P C' + V)^-1 C P A' + W,
+// the control DARE of the dual pair (A', C'), solved by SLICOT SB02OD (design/riccati.hpp). The
+// predictor gain is L = A P C' (C P C' + V)^-1, so eig(A - L C) are the filter's poles; the loop
+// runs it in the current-estimate form with L_f = A^-1 L = P C' (C P C' + V)^-1 (luenberger.hpp).
+#include <Eigen/Core>
+
+#include "quadmpc/model/linear_model.hpp"
+#include "quadmpc/observer/luenberger.hpp"
+#include "quadmpc/observer/observer_config.hpp"
+
+namespace quadmpc::observer {
+
+using ProcessCovariance = Eigen::Matrix<double, kAugmented, kAugmented>;  ///< W, per control period
+using MeasurementCovariance = Eigen::Matrix<double, kStates, kStates>;   ///< V
+
+/// Measurement noise std used for a measured state whose configured noise is 0, so V stays
+/// positive definite [SI unit of each state].
+inline constexpr double kMeasurementStdFloor = 1e-4;
+
+/// W = diag(state_std^2 (10 entries), wind_rate^2 dt (3 entries)): independent per-step noise
+/// on each model state and a random walk of the wind over one period dt [s].
+ProcessCovariance process_covariance(const KalmanConfig& k, double dt);
+
+/// V = diag(position_std^2 (x, y, z), other_std^2 (the other 7)), each std at least
+/// kMeasurementStdFloor.
+MeasurementCovariance measurement_covariance(double position_std, double other_std);
+
+/// The Kalman gain of the augmented model of m with covariances W, V (ObserverDesign::L is the
+/// predictor-form L; `achieved` holds eig(A_aug - L C_aug)). Failures are ok = false, never thrown.
+ObserverDesign design_kalman(const model::DiscreteModel& m, const ProcessCovariance& W,
+                             const MeasurementCovariance& V);
+
+/// The error covariance of the filter in its current-estimate form (after the correction):
+/// P+ = P - P C' (C P C' + V)^-1 C P, from the design's predicted-error covariance P.
+ProcessCovariance corrected_covariance(const ProcessCovariance& P, const MeasurementCovariance& V);
+
+}  // namespace quadmpc::observer

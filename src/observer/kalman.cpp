@@ -1,0 +1,63 @@
+#include "quadmpc/observer/kalman.hpp"
+
+#include <algorithm>
+
+#include <Eigen/Eigenvalues>
+
+#include "quadmpc/design/rank.hpp"
+#include "quadmpc/design/riccati.hpp"
+
+namespace quadmpc::observer {
+
+ProcessCovariance process_covariance(const KalmanConfig& k, double dt) {
+  ProcessCovariance W = ProcessCovariance::Zero();
+  W.diagonal().head<kStates>().setConstant(k.state_std * k.state_std);
+  W.diagonal().tail<kDisturbances>().setConstant(k.wind_rate * k.wind_rate * dt);
+  return W;
+}
+
+MeasurementCovariance measurement_covariance(double position_std, double other_std) {
+  const double p = std::max(position_std, kMeasurementStdFloor), o = std::max(other_std, kMeasurementStdFloor);
+  MeasurementCovariance V = MeasurementCovariance::Zero();
+  V.diagonal().head<3>().setConstant(p * p);
+  V.diagonal().tail<kStates - 3>().setConstant(o * o);
+  return V;
+}
+
+ObserverDesign design_kalman(const model::DiscreteModel& m, const ProcessCovariance& W,
+                             const MeasurementCovariance& V) {
+  ObserverDesign d;
+  const AugmentedModel a = augment(m);
+  const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(kStates, kStates);
+  d.observability_rank = design::observability_rank(m.A, C);
+  d.hautus_rank = design::hautus_observability_rank(m.A, m.Bd, C, Eigen::MatrixXd::Zero(kStates, kDisturbances));
+  // The filter Riccati equation is the control DARE of the dual pair: A -> A', B -> C'.
+  const design::DareResultXd dual = design::solve_dare(Eigen::MatrixXd(a.A.transpose()), Eigen::MatrixXd(a.C.transpose()),
+                                                       Eigen::MatrixXd(W), Eigen::MatrixXd(V));
+  if (!dual.ok) {
+    d.error = "filter Riccati equation: " + dual.error;
+    return d;
+  }
+  d.error_covariance = dual.P;
+  d.L = dual.K.transpose();  // K = (V + C P C')^-1 C P A'  =>  L = A P C' (C P C' + V)^-1 = K'
+  const AugmentedMatrix closed = a.A - d.L * a.C;
+  const Eigen::EigenSolver<AugmentedMatrix> es(closed);
+  d.achieved.assign(es.eigenvalues().data(), es.eigenvalues().data() + kAugmented);
+  std::sort(d.achieved.begin(), d.achieved.end(),
+            [](const auto& x, const auto& y) { return std::abs(x) > std::abs(y); });
+  d.max_eigenvalue_error = 0.0;  // nothing was requested
+  d.ok = true;
+  for (const auto& z : d.achieved)
+    if (!(std::abs(z) < 1.0)) d.ok = false, d.error = "filter pole outside the unit circle";
+  return d;
+}
+
+ProcessCovariance corrected_covariance(const ProcessCovariance& P, const MeasurementCovariance& V) {
+  const Eigen::Matrix<double, kStates, kAugmented> C = Eigen::Matrix<double, kStates, kAugmented>::Identity();
+  const MeasurementCovariance S = C * P * C.transpose() + V;
+  const Eigen::Matrix<double, kAugmented, kStates> M = P * C.transpose() * S.inverse();
+  const ProcessCovariance Pc = P - M * C * P;
+  return 0.5 * (Pc + Pc.transpose());
+}
+
+}  // namespace quadmpc::observer

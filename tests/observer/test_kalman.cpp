@@ -1,0 +1,105 @@
+// The Kalman design (observer.design: kalman) against its two oracles: an independent iteration
+// of the filter Riccati equation, and the error covariance of a long simulated rollout of the
+// linear model with the noise the design assumes.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include "quadmpc/common/random.hpp"
+#include "quadmpc/observer/kalman.hpp"
+
+namespace quadmpc::observer {
+namespace {
+
+model::DiscreteModel hover_model() {
+  return model::discretize(model::linearize_at_hover(plant::QuadrotorParams{}), 0.1, Discretization::kZoh);
+}
+
+/// The paper's noise (0.05 m on positions, 0.001 on the rest) and the default process noise.
+struct PaperNoise {
+  KalmanConfig k;
+  ProcessCovariance W = process_covariance(k, 0.1);
+  MeasurementCovariance V = measurement_covariance(0.05, 0.001);
+};
+
+TEST(Kalman, CovariancesAreTheDocumentedDiagonals) {
+  KalmanConfig k;
+  k.state_std = 2e-3;
+  k.wind_rate = 0.3;
+  const ProcessCovariance W = process_covariance(k, 0.1);
+  EXPECT_TRUE(W.isDiagonal());
+  EXPECT_DOUBLE_EQ(W(0, 0), 4e-6);
+  EXPECT_DOUBLE_EQ(W(9, 9), 4e-6);
+  EXPECT_DOUBLE_EQ(W(12, 12), 0.09 * 0.1);
+  const MeasurementCovariance V = measurement_covariance(0.05, 0.0);
+  EXPECT_DOUBLE_EQ(V(2, 2), 0.0025);
+  EXPECT_DOUBLE_EQ(V(3, 3), kMeasurementStdFloor * kMeasurementStdFloor);  // the floor for a noise of 0
+}
+
+TEST(Kalman, GainEqualsAnIndependentIterationOfTheFilterRiccatiEquation) {
+  const PaperNoise n;
+  const model::DiscreteModel m = hover_model();
+  const ObserverDesign d = design_kalman(m, n.W, n.V);
+  ASSERT_TRUE(d.ok) << d.error;
+  const AugmentedModel a = augment(m);
+  // P_{k+1} = A P A' - A P C' (C P C' + V)^-1 C P A' + W from P_0 = W, to a fixed point.
+  ProcessCovariance P = n.W;
+  for (int it = 0; it < 200000; ++it) {
+    const MeasurementCovariance S = a.C * P * a.C.transpose() + n.V;
+    const ProcessCovariance next =
+        a.A * P * a.A.transpose() - a.A * P * a.C.transpose() * S.ldlt().solve(a.C * P * a.A.transpose()) + n.W;
+    const double change = (next - P).cwiseAbs().maxCoeff();
+    P = 0.5 * (next + next.transpose());
+    if (change < 1e-16 * std::max(1.0, P.cwiseAbs().maxCoeff())) break;
+  }
+  const MeasurementCovariance S = a.C * P * a.C.transpose() + n.V;
+  const ObserverGainMatrix L = a.A * P * a.C.transpose() * S.inverse();
+  EXPECT_LT((d.error_covariance - P).cwiseAbs().maxCoeff(), 1e-9 * P.cwiseAbs().maxCoeff());
+  EXPECT_LT((d.L - L).cwiseAbs().maxCoeff(), 1e-7 * L.cwiseAbs().maxCoeff());
+  // Its poles are those of the filter: eig(A - L C), all inside the unit circle.
+  ASSERT_EQ(d.achieved.size(), static_cast<std::size_t>(kAugmented));
+  for (const auto& z : d.achieved) EXPECT_LT(std::abs(z), 1.0);
+}
+
+TEST(Kalman, ErrorCovarianceMatchesALongRolloutOfTheLinearModel) {
+  const PaperNoise n;
+  const model::DiscreteModel m = hover_model();
+  const ObserverDesign d = design_kalman(m, n.W, n.V);
+  ASSERT_TRUE(d.ok) << d.error;
+  const AugmentedModel a = augment(m);
+  const ProcessCovariance expected = corrected_covariance(d.error_covariance, n.V);
+  // The truth: z+ = A z + w, y = C z + v (no input), w ~ N(0, W), v ~ N(0, V); the filter in the
+  // loop's current-estimate form.
+  Random rng(2024);
+  const ProcessCovariance w_std = n.W.diagonal().cwiseSqrt().asDiagonal();
+  const MeasurementCovariance v_std = n.V.diagonal().cwiseSqrt().asDiagonal();
+  auto draw = [&rng](auto& v) {
+    for (int i = 0; i < v.size(); ++i) v(i) = rng.normal();
+  };
+  AugmentedVector z = AugmentedVector::Zero(), w;
+  StateVector v;
+  LuenbergerObserver filter(a, d.L);
+  constexpr int kBurnIn = 2000, kSteps = 200000;
+  ProcessCovariance sum = ProcessCovariance::Zero();
+  for (int k = 0; k < kBurnIn + kSteps; ++k) {
+    draw(v);
+    const StateVector y = a.C * z + v_std * v;
+    if (k == 0) filter.reset(y);
+    else filter.update(InputVector::Zero(), y);
+    if (k >= kBurnIn) {
+      const AugmentedVector e = filter.augmented() - z;
+      sum += e * e.transpose();
+    }
+    draw(w);
+    z = a.A * z + w_std * w;
+  }
+  const ProcessCovariance sampled = sum / kSteps;
+  for (int i = 0; i < kAugmented; ++i)
+    EXPECT_NEAR(sampled(i, i), expected(i, i), 0.1 * expected(i, i)) << "state " << i;
+  // The figures the design promises on the paper's noise: a quiet and accurate estimate.
+  EXPECT_LT(std::sqrt(expected(0, 0)), 0.01);   // position std [m]
+  EXPECT_LT(std::sqrt(expected(12, 12)), 0.05);  // wind std [m/s^2]
+}
+
+}  // namespace
+}  // namespace quadmpc::observer
