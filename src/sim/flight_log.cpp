@@ -13,6 +13,8 @@ namespace {
 
 /// Convergence threshold of the wind estimate when the wind is zero (10 % of nothing) [m/s^2].
 constexpr double kDisturbanceFloor = 0.01;
+/// The window of the hover figures: the last 5 s of the flight [s].
+constexpr double kTailWindow = 5.0;
 
 const char* const kStateNames[kPlantStates] = {"x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi", "p", "q", "r"};
 const char* const kModelNames[kStates] = {"x", "y", "z", "vx", "vy", "vz", "phi", "theta", "phidot", "thetadot"};
@@ -124,6 +126,9 @@ nlohmann::json summary_json(const Summary& s) {
   j["disturbance_converged_time"] = optional_json(s.disturbance_converged_time);
   j["state_estimate_rmse"] = s.state_estimate_rmse;
   j["position_estimate_rmse"] = s.position_estimate_rmse;
+  j["tail_window_s"] = s.tail_window_s;
+  j["hover_position_error_rms"] = s.hover_position_error_rms;
+  j["wind_estimate_error_rms"] = s.wind_estimate_error_rms;
   j["terminal_c_max"] = number_or_null(s.terminal_c_max);
   j["terminal_binding"] = s.terminal_binding;
   j["units"] = {{"time", "s"}, {"distance", "m"}, {"angle", "rad"}, {"disturbance", "m/s^2"},
@@ -188,6 +193,19 @@ RunResult FlightRecorder::finish(const PlantState& x_final, int injected_faults,
   for (int k = steps - tail; k < steps; ++k)
     sum.steady_state_error =
         std::max(sum.steady_state_error, (log[static_cast<std::size_t>(k)].x_true.head<3>() - goal_W_).norm());
+  // The hover figures over the last kTailWindow seconds of the flight (all of it if shorter).
+  const int window = std::min(steps, static_cast<int>(std::lround(kTailWindow / dt_)));
+  double pos_sq = 0.0, wind_sq = 0.0;
+  for (int k = steps - window; k < steps; ++k) {
+    const LogRow& row = log[static_cast<std::size_t>(k)];
+    pos_sq += (row.x_true.head<3>() - goal_W_).squaredNorm();
+    wind_sq += (row.d_hat - row.d_true).squaredNorm();
+  }
+  sum.tail_window_s = window * dt_;
+  if (window > 0) {
+    sum.hover_position_error_rms = std::sqrt(pos_sq / window);
+    sum.wind_estimate_error_rms = std::sqrt(wind_sq / window);
+  }
   if (steps > 0) {
     sum.disturbance_estimate_error = (log.back().d_hat - log.back().d_true).norm();
     sum.state_estimate_rmse = std::sqrt(est_sq_ / steps);

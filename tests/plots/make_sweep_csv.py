@@ -13,7 +13,8 @@ import sys
 METRICS = ["reached_goal", "time_to_goal", "steps_to_goal", "final_position_error", "steady_state_error",
            "min_clearance", "collisions", "max_tilt", "max_yaw", "solver_failures", "fallbacks",
            "solve_time_mean_ms", "solve_time_p50_ms", "solve_time_p95_ms", "solve_time_max_ms",
-           "wall_time_s", "steps", "stage2_start_time", "disturbance_estimate_error", "state_estimate_rmse"]
+           "wall_time_s", "steps", "stage2_start_time", "disturbance_estimate_error", "state_estimate_rmse",
+           "hover_position_error_rms", "wind_estimate_error_rms"]
 
 
 def cell(v):

@@ -41,3 +41,21 @@ TEST(Components, LqrControllerFliesTheForestWithoutAQp) {
   const auto lqr = run_paper({"controller.type=lqr", "duration=3"});
   EXPECT_NE(mpc.log.back().x_true, lqr.log.back().x_true);
 }
+
+TEST(Components, HoverFiguresAreTheRmsOverTheLastFiveSecondsOfTheLog) {
+  const auto r = run_paper({"observer.design=kalman", "noise.position_std=0.05", "noise.other_std=0.001",
+                            "wind.acceleration=[0.6,-0.5,0.1]"});
+  const Scenario s = default_scenario();
+  const std::size_t window = 50;  // 5 s at dt = 0.1 s
+  ASSERT_GT(r.log.size(), window);
+  double pos = 0.0, wind = 0.0;
+  for (std::size_t k = r.log.size() - window; k < r.log.size(); ++k) {
+    pos += (r.log[k].x_true.head<3>() - s.goal_position).squaredNorm();
+    wind += (r.log[k].d_hat - r.log[k].d_true).squaredNorm();
+  }
+  EXPECT_DOUBLE_EQ(r.summary.tail_window_s, 5.0);
+  EXPECT_DOUBLE_EQ(r.summary.hover_position_error_rms, std::sqrt(pos / window));
+  EXPECT_DOUBLE_EQ(r.summary.wind_estimate_error_rms, std::sqrt(wind / window));
+  EXPECT_TRUE(r.summary.reached_goal);
+  EXPECT_EQ(r.summary.collisions, 0);
+}

@@ -77,6 +77,9 @@ struct Summary {
   std::optional<double> disturbance_converged_time;  ///< first t after which |dhat - d| stays <= max(10 % |d|, 0.01 m/s^2) [s]
   double state_estimate_rmse = 0.0;     ///< RMS over steps of |x_hat - x| (10 model states)
   double position_estimate_rmse = 0.0;  ///< [m]
+  double tail_window_s = 0.0;           ///< the window of the two figures below: the last 5 s (or the flight)
+  double hover_position_error_rms = 0.0;  ///< RMS of |p - goal| over the tail window [m]
+  double wind_estimate_error_rms = 0.0;   ///< RMS of |dhat - d| over the tail window [m/s^2]
   double terminal_c_max = 0.0;          ///< at the stage-2 switch (frozen constraints)
   std::string terminal_binding;
 };
