@@ -21,7 +21,6 @@ nlohmann::json matrix_json(const M& m) {
   return rows;
 }
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string fmt(double v, int precision = 6) {
   std::ostringstream s;
@@ -87,7 +86,7 @@ nlohmann::json analysis_json(const Scenario& s, const sim::ControllerDesign& d) 
   j["observer_eigenvalues_requested"] = req;
   j["observer_eigenvalue_error"] = d.observer.max_eigenvalue_error;
   j["terminal_set"] = {{"c", d.terminal_level},
-                       {"c_max", number_or_null(d.terminal_at_goal.c_max)},
+                       {"c_max", sim::number_or_null(d.terminal_at_goal.c_max)},
                        {"binding", d.terminal_at_goal.binding},
                        {"evaluated_at", "final goal, hover target without wind, halfplanes facing the goal"}};
   return j;

@@ -52,6 +52,9 @@ class ObstaclePlanner {
   /// `obstacles` must outlive the planner; `tilt_rng` is the stream of the halfplane tilts.
   ObstaclePlanner(std::span<const Cylinder> obstacles, const Vector3& goal_W, const PlannerSettings& settings,
                   Random tilt_rng);
+  /// Not copyable or movable: the plan it hands out views its own region.
+  ObstaclePlanner(const ObstaclePlanner&) = delete;
+  ObstaclePlanner& operator=(const ObstaclePlanner&) = delete;
   /// One step about the estimated horizontal position p_hat_W [m].
   const Plan& plan(const Eigen::Vector2d& p_hat_W);
   /// Stage 2 only: the terminal level about the target (x_r, u_r). No allocation once the

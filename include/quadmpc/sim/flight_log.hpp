@@ -92,6 +92,9 @@ struct RunResult {
 /// log.csv text of a run (header and one row per step).
 std::string log_csv(const RunResult& r);
 
+/// A finite number as itself, anything else as JSON null (summary.json, analyze --json).
+nlohmann::json number_or_null(double v);
+
 /// summary.json of a run (units in its "units" entry).
 nlohmann::json summary_json(const Summary& s);
 
@@ -112,7 +115,6 @@ class FlightRecorder {
   /// The finished run: `x_final` is the plant state after the last period, `injected_faults` the
   /// solves corrupted on purpose, `wall_time_s` the flight's wall-clock time [s].
   RunResult finish(const PlantState& x_final, int injected_faults, double wall_time_s);
-  const std::vector<LogRow>& log() const { return result_.log; }
 
  private:
   Vector3 goal_W_;
