@@ -43,9 +43,12 @@ LoadedScenario load(const std::string& path, const std::vector<std::string>& ove
   return l;
 }
 
-nlohmann::json analysis_json(const Scenario& s, const sim::ControllerDesign& d) {
+template <int NX>
+nlohmann::json analysis_json(const Scenario& s, const sim::BasicControllerDesign<NX>& d) {
   nlohmann::json j;
   j["scenario"] = s.name;
+  j["model"] = std::string(enum_name(s.controller.model));
+  j["states"] = NX;
   j["discretization"] = std::string(enum_name(s.controller.discretization));
   j["dt"] = s.controller.dt;
   j["vehicle"] = {{"mass", s.vehicle.mass},
@@ -55,7 +58,9 @@ nlohmann::json analysis_json(const Scenario& s, const sim::ControllerDesign& d) 
                   {"radius", s.vehicle.radius},
                   {"gravity", s.gravity},
                   {"hover_force_per_rotor", d.params.hover_force()}};
-  j["units"] = {{"state", "[x, y, z] m, [vx, vy, vz] m/s, [phi, theta] rad, [phidot, thetadot] rad/s"},
+  j["units"] = {{"state", NX == kFullStates
+                               ? "[x, y, z] m, [vx, vy, vz] m/s, [phi, theta] rad, [phidot, thetadot] rad/s, psi rad, r rad/s"
+                               : "[x, y, z] m, [vx, vy, vz] m/s, [phi, theta] rad, [phidot, thetadot] rad/s"},
                 {"input", "rotor force deviation from m g / 4, N"},
                 {"disturbance", "wind acceleration, m/s^2"}};
   j["Ac"] = matrix_json(d.continuous.Ac);
@@ -92,7 +97,9 @@ nlohmann::json analysis_json(const Scenario& s, const sim::ControllerDesign& d) 
   return j;
 }
 
-std::string analysis_text(const Scenario& s, const sim::ControllerDesign& d) {
+template <int NX>
+std::string analysis_text(const Scenario& s, const sim::BasicControllerDesign<NX>& d) {
+  QUADMPC_MODEL_TYPES(NX);
   std::ostringstream o;
   o.precision(6);
   o << "scenario " << s.name << ": linear model at hover, "
@@ -104,7 +111,7 @@ std::string analysis_text(const Scenario& s, const sim::ControllerDesign& d) {
   o << "  controllability rank of (A, B): " << d.controllability_rank << " of " << kStates << "\n";
   o << "  DARE: relative residual " << d.dare.residual << ", spectral radius of A - BK "
     << d.dare.closed_loop_spectral_radius << "\n";
-  o << "  LQR gain K (u = -K e), 4 x 10:\n";
+  o << "  LQR gain K (u = -K e), 4 x " << kStates << ":\n";
   for (int i = 0; i < kInputs; ++i) {
     o << "    ";
     for (int jj = 0; jj < kStates; ++jj) o << (jj ? " " : "") << fmt(d.dare.K(i, jj), 4);
@@ -119,14 +126,20 @@ std::string analysis_text(const Scenario& s, const sim::ControllerDesign& d) {
   }
   o << "\n  largest eigenvalue error: " << d.observer.max_eigenvalue_error << "\n";
   if (s.observer.design == ObserverDesignMethod::kKalman)
-    o << "  Kalman design: W = diag(" << d.process_covariance(0, 0) << " x 10, " << d.process_covariance(12, 12)
-      << " x 3) per period, V = diag(" << d.measurement_covariance(0, 0) << " x 3, " << d.measurement_covariance(3, 3)
-      << " x 7)\n";
+    o << "  Kalman design: W = diag(" << d.process_covariance(0, 0) << " x " << kStates << ", "
+      << d.process_covariance(kAugmented - 1, kAugmented - 1) << " x 3) per period, V = diag("
+      << d.measurement_covariance(0, 0) << " x 3, " << d.measurement_covariance(3, 3) << " x " << kStates - 3
+      << ")\n";
   o << "  terminal set e'Pe <= c: c = " << d.terminal_level << ", c_max = " << d.terminal_at_goal.c_max
     << " (binding: " << d.terminal_at_goal.binding << ", at the final goal)\n";
   return o.str();
 }
 
+
+template nlohmann::json analysis_json(const Scenario&, const sim::BasicControllerDesign<kPaperStates>&);
+template nlohmann::json analysis_json(const Scenario&, const sim::BasicControllerDesign<kFullStates>&);
+template std::string analysis_text(const Scenario&, const sim::BasicControllerDesign<kPaperStates>&);
+template std::string analysis_text(const Scenario&, const sim::BasicControllerDesign<kFullStates>&);
 
 std::string summary_text(const sim::Summary& s, const std::filesystem::path& out_dir) {
   std::ostringstream o;

@@ -50,20 +50,24 @@ void add_common(CLI::App* cmd, CommonOptions& o) {
 
 int run_analyze(const CommonOptions& o, bool json) {
   const auto loaded = quadmpc::app::load(o.scenario, o.sets);
-  const auto design = quadmpc::sim::design_controller(loaded.scenario, loaded.locations);
-  if (json) std::cout << quadmpc::app::analysis_json(loaded.scenario, design).dump(2) << "\n";
-  else std::cout << quadmpc::app::analysis_text(loaded.scenario, design);
+  quadmpc::sim::visit_model(loaded.scenario.controller.model, [&](auto nx) {
+    const auto design = quadmpc::sim::design_controller<nx()>(loaded.scenario, loaded.locations);
+    if (json) std::cout << quadmpc::app::analysis_json(loaded.scenario, design).dump(2) << "\n";
+    else std::cout << quadmpc::app::analysis_text(loaded.scenario, design);
+  });
   return kExitOk;
 }
 
 int run_run(const CommonOptions& o, const std::string& out, bool quiet) {
   const auto loaded = quadmpc::app::load(o.scenario, o.sets);
-  const auto design = quadmpc::sim::design_controller(loaded.scenario, loaded.locations);
-  const std::filesystem::path dir = out.empty() ? quadmpc::app::fresh_output_dir(loaded.scenario.name) : std::filesystem::path(out);
-  quadmpc::app::prepare_output_dir(dir);  // before the flight, so a bad --out costs nothing
-  const auto result = quadmpc::sim::run_closed_loop(loaded.scenario, design);
-  quadmpc::app::write_run(dir, loaded.scenario, result);
-  if (!quiet) std::cout << quadmpc::app::summary_text(result.summary, dir);
+  quadmpc::sim::visit_model(loaded.scenario.controller.model, [&](auto nx) {
+    const auto design = quadmpc::sim::design_controller<nx()>(loaded.scenario, loaded.locations);
+    const std::filesystem::path dir = out.empty() ? quadmpc::app::fresh_output_dir(loaded.scenario.name) : std::filesystem::path(out);
+    quadmpc::app::prepare_output_dir(dir);  // before the flight, so a bad --out costs nothing
+    const auto result = quadmpc::sim::run_closed_loop(loaded.scenario, design);
+    quadmpc::app::write_run(dir, loaded.scenario, result);
+    if (!quiet) std::cout << quadmpc::app::summary_text(result.summary, dir);
+  });
   return kExitOk;
 }
 

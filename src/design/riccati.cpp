@@ -102,11 +102,12 @@ DareResultXd solve_dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   return out;
 }
 
-DareResult solve_dare(const StateMatrix& A, const InputMatrix& B, const StateMatrix& Q,
-                      const InputWeightMatrix& R) {
+template <int NX>
+BasicDareResult<NX> solve_dare(const StateMatrixN<NX>& A, const std::type_identity_t<InputMatrixN<NX>>& B,
+                               const std::type_identity_t<StateMatrixN<NX>>& Q, const InputWeightMatrix& R) {
   const DareResultXd dyn = solve_dare(Eigen::MatrixXd(A), Eigen::MatrixXd(B),
                                       Eigen::MatrixXd(Q), Eigen::MatrixXd(R));
-  DareResult out;
+  BasicDareResult<NX> out;
   out.P = dyn.P;
   out.K = dyn.K;
   out.residual = dyn.residual;
@@ -115,5 +116,12 @@ DareResult solve_dare(const StateMatrix& A, const InputMatrix& B, const StateMat
   out.error = dyn.error;
   return out;
 }
+
+template BasicDareResult<kPaperStates> solve_dare(const StateMatrixN<kPaperStates>&,
+                                                  const InputMatrixN<kPaperStates>&,
+                                                  const StateMatrixN<kPaperStates>&, const InputWeightMatrix&);
+template BasicDareResult<kFullStates> solve_dare(const StateMatrixN<kFullStates>&,
+                                                 const InputMatrixN<kFullStates>&,
+                                                 const StateMatrixN<kFullStates>&, const InputWeightMatrix&);
 
 }  // namespace quadmpc::design

@@ -78,18 +78,18 @@ TerminalLevel largest_terminal_level(const Eigen::MatrixXd& P,
   return level;
 }
 
-TerminalLevelTable::TerminalLevelTable(const Eigen::MatrixXd& P, const GainMatrix& K,
+TerminalLevelTable::TerminalLevelTable(const Eigen::MatrixXd& P, const Eigen::MatrixXd& K,
                                        double max_tilt, const InputVector& u_lb,
                                        const InputVector& u_ub,
                                        std::vector<PositionHalfplane> halfplanes)
     : max_tilt_(max_tilt), u_lb_(u_lb), u_ub_(u_ub), halfplanes_(std::move(halfplanes)) {
   const Eigen::LLT<Eigen::MatrixXd> chol = checked_cholesky(P);
-  if (P.rows() != kStates)
-    throw std::invalid_argument("TerminalLevelTable: P must be " + std::to_string(kStates) + " x " +
-                                std::to_string(kStates));
+  if (P.rows() != K.cols())
+    throw std::invalid_argument("TerminalLevelTable: P must be " + std::to_string(K.cols()) + " x " +
+                                std::to_string(K.cols()) + " (the columns of K)");
   // The directions at any target (they do not depend on it); the slacks come from level().
   const std::vector<DeviationConstraint> rows = terminal_constraints(
-      StateVector::Zero(), InputVector::Zero(), K, max_tilt_, u_lb_, u_ub_, halfplanes_);
+      Eigen::VectorXd::Zero(K.cols()), InputVector::Zero(), K, max_tilt_, u_lb_, u_ub_, halfplanes_);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     if (!rows[i].a.allFinite() || !std::isfinite(rows[i].b))
       throw std::invalid_argument("largest_terminal_level: row " + std::to_string(i) + " (" +
@@ -100,7 +100,7 @@ TerminalLevelTable::TerminalLevelTable(const Eigen::MatrixXd& P, const GainMatri
   b_.resize(rows.size());
 }
 
-TerminalLevelTable::Level TerminalLevelTable::level(const StateVector& s_r, const InputVector& u_r) {
+TerminalLevelTable::Level TerminalLevelTable::level(const Eigen::Ref<const Eigen::VectorXd>& s_r, const InputVector& u_r) {
   terminal_slacks(s_r, u_r, max_tilt_, u_lb_, u_ub_, halfplanes_, b_);
   for (std::size_t i = 0; i < b_.size(); ++i) {
     if (!std::isfinite(b_[i]))
@@ -110,7 +110,7 @@ TerminalLevelTable::Level TerminalLevelTable::level(const StateVector& s_r, cons
   return select_level(b_, q_);
 }
 
-void terminal_slacks(const StateVector& s_r, const InputVector& u_r, double max_tilt,
+void terminal_slacks(const Eigen::Ref<const Eigen::VectorXd>& s_r, const InputVector& u_r, double max_tilt,
                      const InputVector& u_lb, const InputVector& u_ub,
                      const std::vector<PositionHalfplane>& halfplanes, std::span<double> b) {
   if (b.size() != terminal_constraint_count(halfplanes.size()))
@@ -129,7 +129,7 @@ void terminal_slacks(const StateVector& s_r, const InputVector& u_r, double max_
 }
 
 std::vector<DeviationConstraint> terminal_constraints(
-    const StateVector& s_r, const InputVector& u_r, const GainMatrix& K, double max_tilt,
+    const Eigen::Ref<const Eigen::VectorXd>& s_r, const InputVector& u_r, const Eigen::MatrixXd& K, double max_tilt,
     const InputVector& u_lb, const InputVector& u_ub,
     const std::vector<PositionHalfplane>& halfplanes) {
   if (!(max_tilt >= 0.0)) throw std::invalid_argument("terminal_constraints: max_tilt must be >= 0");
@@ -138,8 +138,8 @@ std::vector<DeviationConstraint> terminal_constraints(
   std::vector<DeviationConstraint> rows;
   rows.reserve(b.size());
   std::size_t r = 0;  // the row being added: b[r] is its slack
-  auto unit = [](int i, double sign) {
-    Eigen::VectorXd a = Eigen::VectorXd::Zero(kStates);
+  auto unit = [&K](int i, double sign) {
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(K.cols());
     a(i) = sign;
     return a;
   };
@@ -158,7 +158,7 @@ std::vector<DeviationConstraint> terminal_constraints(
   }
   for (std::size_t j = 0; j < halfplanes.size(); ++j) {
     const auto& h = halfplanes[j];
-    Eigen::VectorXd a = Eigen::VectorXd::Zero(kStates);
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(K.cols());
     a(state_index::kX) = -h.n.x();
     a(state_index::kY) = -h.n.y();
     std::string name = "halfplane ";

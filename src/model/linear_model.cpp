@@ -28,22 +28,40 @@ PlantJacobians plant_jacobians(const plant::QuadrotorParams& prm, const PlantSta
   return J;
 }
 
-ContinuousModel linearize_at_hover(const plant::QuadrotorParams& prm) {
-  const PlantState x = PlantState::Zero();
+namespace {
+
+/// The Jacobians at hover with yaw `yaw`, reduced to the NX model states.
+template <int NX>
+BasicContinuousModel<NX> reduce_at_hover(const plant::QuadrotorParams& prm, double yaw) {
+  PlantState x = PlantState::Zero();
+  x(plant_index::kPsi) = yaw;
   const InputVector F = InputVector::Constant(prm.hover_force());
   const PlantJacobians J = plant_jacobians(prm, x, F, Vector3::Zero());
-  ContinuousModel c;
-  for (int i = 0; i < kStates; ++i) {
-    for (int j = 0; j < kStates; ++j) c.Ac(i, j) = J.A(kPlantIndexOf[i], kPlantIndexOf[j]);
-    c.Bc.row(i) = J.B.row(kPlantIndexOf[i]);
+  constexpr const int (&index)[NX] = ModelStates<NX>::plant_index;
+  BasicContinuousModel<NX> c;
+  for (int i = 0; i < NX; ++i) {
+    for (int j = 0; j < NX; ++j) c.Ac(i, j) = J.A(index[i], index[j]);
+    c.Bc.row(i) = J.B.row(index[i]);
   }
   c.Bdc.setZero();
-  c.Bdc.block<3, 3>(state_index::kVx, 0).setIdentity();
+  c.Bdc.template block<3, 3>(state_index::kVx, 0).setIdentity();
   return c;
 }
 
-DiscreteModel discretize(const ContinuousModel& c, double dt, Discretization method) {
-  DiscreteModel d;
+}  // namespace
+
+ContinuousModel linearize_at_hover(const plant::QuadrotorParams& prm) {
+  return reduce_at_hover<kPaperStates>(prm, 0.0);
+}
+
+BasicContinuousModel<kFullStates> linearize_full_at_hover(const plant::QuadrotorParams& prm, double yaw) {
+  return reduce_at_hover<kFullStates>(prm, yaw);
+}
+
+template <int NX>
+BasicDiscreteModel<NX> discretize(const BasicContinuousModel<NX>& c, double dt, Discretization method) {
+  QUADMPC_MODEL_TYPES(NX);
+  BasicDiscreteModel<NX> d;
   d.dt = dt;
   d.method = method;
   if (method == Discretization::kEuler) {
@@ -54,20 +72,20 @@ DiscreteModel discretize(const ContinuousModel& c, double dt, Discretization met
   }
   constexpr int n = kStates + kInputs + kDisturbances;
   Eigen::Matrix<double, n, n> M = Eigen::Matrix<double, n, n>::Zero();
-  M.block<kStates, kStates>(0, 0) = c.Ac * dt;
-  M.block<kStates, kInputs>(0, kStates) = c.Bc * dt;
-  M.block<kStates, kDisturbances>(0, kStates + kInputs) = c.Bdc * dt;
+  M.template block<kStates, kStates>(0, 0) = c.Ac * dt;
+  M.template block<kStates, kInputs>(0, kStates) = c.Bc * dt;
+  M.template block<kStates, kDisturbances>(0, kStates + kInputs) = c.Bdc * dt;
   const Eigen::Matrix<double, n, n> E = M.exp();
-  d.A = E.block<kStates, kStates>(0, 0);
-  d.B = E.block<kStates, kInputs>(0, kStates);
-  d.Bd = E.block<kStates, kDisturbances>(0, kStates + kInputs);
+  d.A = E.template block<kStates, kStates>(0, 0);
+  d.B = E.template block<kStates, kInputs>(0, kStates);
+  d.Bd = E.template block<kStates, kDisturbances>(0, kStates + kInputs);
   return d;
 }
 
-StateVector plant_to_model(const PlantState& x) {
-  StateVector s;
-  for (int i = 0; i < kStates; ++i) s(i) = x(kPlantIndexOf[i]);
-  return s;
-}
+template BasicDiscreteModel<kPaperStates> discretize(const BasicContinuousModel<kPaperStates>&, double,
+                                                     Discretization);
+template BasicDiscreteModel<kFullStates> discretize(const BasicContinuousModel<kFullStates>&, double,
+                                                    Discretization);
+
 
 }  // namespace quadmpc::model

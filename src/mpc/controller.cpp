@@ -13,7 +13,8 @@ std::string_view to_string(InputSource source) {
   return "unknown";
 }
 
-InputVector lqr_law(const MpcModel& model, const ControlInput& in) {
+template <int NX>
+InputVector lqr_law(const BasicMpcModel<NX>& model, const BasicControlInput<NX>& in) {
   InputVector u = in.u_r - model.K * (in.x_hat - in.x_r);
   if (!u.allFinite()) u = in.u_r.allFinite() ? in.u_r : InputVector::Zero();
   if (model.zero_yaw_torque) {
@@ -23,7 +24,8 @@ InputVector lqr_law(const MpcModel& model, const ControlInput& in) {
   return u.cwiseMax(model.u_lb).cwiseMin(model.u_ub);
 }
 
-ControlOutput LqrController::step(const ControlInput& in) {
+template <int NX>
+ControlOutput BasicLqrController<NX>::step(const BasicControlInput<NX>& in) {
   ControlOutput out;
   out.u = lqr_law(model_, in);
   out.source = InputSource::kLqr;
@@ -31,14 +33,25 @@ ControlOutput LqrController::step(const ControlInput& in) {
   return out;
 }
 
-std::unique_ptr<Controller> make_controller(ControllerKind kind, const MpcModel& model,
-                                            std::unique_ptr<solvers::QpSolver> solver,
-                                            const solvers::SolverSettings& settings) {
+template <int NX>
+std::unique_ptr<BasicController<NX>> make_controller(ControllerKind kind, const BasicMpcModel<NX>& model,
+                                                     std::type_identity_t<std::unique_ptr<solvers::BasicQpSolver<NX>>> solver,
+                                                     const solvers::SolverSettings& settings) {
   switch (kind) {
-    case ControllerKind::kLqr: return std::make_unique<LqrController>(model);
+    case ControllerKind::kLqr: return std::make_unique<BasicLqrController<NX>>(model);
     case ControllerKind::kMpc: break;
   }
-  return std::make_unique<MpcController>(model, std::move(solver), settings);
+  return std::make_unique<BasicMpcController<NX>>(model, std::move(solver), settings);
 }
+
+#define QUADMPC_CONTROLLER_INSTANTIATE(NX)                                                          \
+  template InputVector lqr_law(const BasicMpcModel<NX>&, const BasicControlInput<NX>&);            \
+  template class BasicLqrController<NX>;                                                           \
+  template std::unique_ptr<BasicController<NX>> make_controller(                                   \
+      ControllerKind, const BasicMpcModel<NX>&, std::unique_ptr<solvers::BasicQpSolver<NX>>,       \
+      const solvers::SolverSettings&);
+QUADMPC_CONTROLLER_INSTANTIATE(kPaperStates)
+QUADMPC_CONTROLLER_INSTANTIATE(kFullStates)
+#undef QUADMPC_CONTROLLER_INSTANTIATE
 
 }  // namespace quadmpc::mpc

@@ -10,11 +10,13 @@ static_assert(quadmpc::ocp::kMaxGeneral >= static_cast<int>(quadmpc::obstacles::
 
 namespace quadmpc::mpc {
 
-MpcController::MpcController(const MpcModel& model, SolverKind solver,
+template <int NX>
+BasicMpcController<NX>::BasicMpcController(const MpcModel& model, SolverKind solver,
                              const solvers::SolverSettings& settings)
-    : MpcController(model, solvers::make_solver(solver, settings), settings) {}
+    : BasicMpcController(model, solvers::make_solver<NX>(solver, settings), settings) {}
 
-MpcController::MpcController(const MpcModel& model, std::unique_ptr<solvers::QpSolver> solver,
+template <int NX>
+BasicMpcController<NX>::BasicMpcController(const MpcModel& model, std::unique_ptr<QpSolver> solver,
                              const solvers::SolverSettings& settings)
     : model_(model), solver_(std::move(solver)), settings_(settings) {
   const int n = std::max(model.stage1_horizon, model.stage2_horizon);
@@ -22,14 +24,15 @@ MpcController::MpcController(const MpcModel& model, std::unique_ptr<solvers::QpS
   qp_.resize(model.stage1_horizon);
 }
 
-void MpcController::build(const ControlInput& in, ocp::OcpQp& qp) const {
+template <int NX>
+void BasicMpcController<NX>::build(const ControlInput& in, OcpQp& qp) const {
   const int N = in.stage2 ? model_.stage2_horizon : model_.stage1_horizon;
   qp.resize(N);
   qp.x0 = in.x_hat;
   const StateVector b = model_.Bd * in.d_hat;
   // Stage cost (x - x_r)'Q(x - x_r) + (u - u_r)'R(u - u_r) in the QP's 1/2 z'Hz + h'z form.
   for (int k = 0; k <= N; ++k) {
-    ocp::Stage& st = qp.stages[static_cast<std::size_t>(k)];
+    typename OcpQp::Stage& st = qp.stages[static_cast<std::size_t>(k)];
     st.A = model_.A;
     st.B = model_.B;
     st.b = b;
@@ -67,7 +70,8 @@ void MpcController::build(const ControlInput& in, ocp::OcpQp& qp) const {
   qp.terminal.level = in.terminal_level;
 }
 
-bool MpcController::usable(const ocp::OcpQp& qp, const ocp::OcpSolution& sol,
+template <int NX>
+bool BasicMpcController<NX>::usable(const OcpQp& qp, const OcpSolution& sol,
                            const solvers::SolveResult& r) const {
   if (!r.ok()) return false;  // an invalid problem (r.error) or an unsolved one
   if (static_cast<int>(sol.u.size()) != qp.horizon || static_cast<int>(sol.x.size()) != qp.horizon + 1)
@@ -82,7 +86,8 @@ bool MpcController::usable(const ocp::OcpQp& qp, const ocp::OcpSolution& sol,
          ((model_.u_lb - u0).array() <= kBoundTolerance).all();
 }
 
-void MpcController::shift_into_warm_start(const ocp::OcpQp& qp) {
+template <int NX>
+void BasicMpcController<NX>::shift_into_warm_start(const OcpQp& qp) {
   // Shifted previous solution, only when its horizon matches the new problem.
   have_warm_ = plan_age_ == 0 && static_cast<int>(plan_.u.size()) == qp.horizon;
   if (!have_warm_) return;
@@ -116,7 +121,8 @@ void MpcController::shift_into_warm_start(const ocp::OcpQp& qp) {
   warm_.x[0] = qp.x0;
 }
 
-ControlOutput MpcController::step(const ControlInput& in) {
+template <int NX>
+ControlOutput BasicMpcController<NX>::step(const ControlInput& in) {
   ControlOutput out;
   build(in, qp_);
   shift_into_warm_start(qp_);
@@ -153,5 +159,8 @@ ControlOutput MpcController::step(const ControlInput& in) {
   out.source = InputSource::kLqr;
   return out;
 }
+
+template class BasicMpcController<kPaperStates>;
+template class BasicMpcController<kFullStates>;
 
 }  // namespace quadmpc::mpc

@@ -2,13 +2,20 @@
 
 namespace quadmpc::observer {
 
-std::unique_ptr<Estimator> make_estimator(const ObserverConfig& config, const AugmentedModel& model,
-                                          const ObserverGainMatrix& L) {
+template <int NX>
+std::unique_ptr<BasicEstimator<NX>> make_estimator(const ObserverConfig& config, const BasicAugmentedModel<NX>& model,
+                                                   const std::type_identity_t<ObserverGainMatrixN<NX>>& L) {
   switch (config.type) {
-    case EstimatorKind::kGroundTruth: return std::make_unique<GroundTruthEstimator>();
+    case EstimatorKind::kGroundTruth: return std::make_unique<BasicGroundTruthEstimator<NX>>();
     case EstimatorKind::kLuenberger: break;
   }
-  return std::make_unique<LuenbergerEstimator>(model, L);
+  return std::make_unique<BasicLuenbergerEstimator<NX>>(model, L);
 }
+template std::unique_ptr<BasicEstimator<kPaperStates>> make_estimator(const ObserverConfig&,
+                                                                      const BasicAugmentedModel<kPaperStates>&,
+                                                                      const ObserverGainMatrixN<kPaperStates>&);
+template std::unique_ptr<BasicEstimator<kFullStates>> make_estimator(const ObserverConfig&,
+                                                                     const BasicAugmentedModel<kFullStates>&,
+                                                                     const ObserverGainMatrixN<kFullStates>&);
 
 }  // namespace quadmpc::observer

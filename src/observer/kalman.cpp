@@ -9,25 +9,33 @@
 
 namespace quadmpc::observer {
 
-ProcessCovariance process_covariance(const KalmanConfig& k, double dt) {
+template <int NX>
+ProcessCovarianceN<NX> process_covariance(const KalmanConfig& k, double dt) {
+  QUADMPC_MODEL_TYPES(NX);
+  using ProcessCovariance = ProcessCovarianceN<NX>;
   ProcessCovariance W = ProcessCovariance::Zero();
-  W.diagonal().head<kStates>().setConstant(k.state_std * k.state_std);
-  W.diagonal().tail<kDisturbances>().setConstant(k.wind_rate * k.wind_rate * dt);
+  W.diagonal().template head<kStates>().setConstant(k.state_std * k.state_std);
+  W.diagonal().template tail<kDisturbances>().setConstant(k.wind_rate * k.wind_rate * dt);
   return W;
 }
 
-MeasurementCovariance measurement_covariance(double position_std, double other_std) {
+template <int NX>
+MeasurementCovarianceN<NX> measurement_covariance(double position_std, double other_std) {
+  QUADMPC_MODEL_TYPES(NX);
+  using MeasurementCovariance = MeasurementCovarianceN<NX>;
   const double p = std::max(position_std, kMeasurementStdFloor), o = std::max(other_std, kMeasurementStdFloor);
   MeasurementCovariance V = MeasurementCovariance::Zero();
-  V.diagonal().head<3>().setConstant(p * p);
-  V.diagonal().tail<kStates - 3>().setConstant(o * o);
+  V.diagonal().template head<3>().setConstant(p * p);
+  V.diagonal().template tail<kStates - 3>().setConstant(o * o);
   return V;
 }
 
-ObserverDesign design_kalman(const model::DiscreteModel& m, const ProcessCovariance& W,
-                             const MeasurementCovariance& V) {
-  ObserverDesign d;
-  const AugmentedModel a = augment(m);
+template <int NX>
+BasicObserverDesign<NX> design_kalman(const model::BasicDiscreteModel<NX>& m, const ProcessCovarianceN<NX>& W,
+                                      const MeasurementCovarianceN<NX>& V) {
+  QUADMPC_MODEL_TYPES(NX);
+  BasicObserverDesign<NX> d;
+  const BasicAugmentedModel<NX> a = augment(m);
   const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(kStates, kStates);
   d.observability_rank = design::observability_rank(m.A, C);
   d.hautus_rank = design::hautus_observability_rank(m.A, m.Bd, C, Eigen::MatrixXd::Zero(kStates, kDisturbances));
@@ -52,12 +60,28 @@ ObserverDesign design_kalman(const model::DiscreteModel& m, const ProcessCovaria
   return d;
 }
 
-ProcessCovariance corrected_covariance(const ProcessCovariance& P, const MeasurementCovariance& V) {
+template <int NX>
+ProcessCovarianceN<NX> corrected_covariance(const ProcessCovarianceN<NX>& P, const MeasurementCovarianceN<NX>& V) {
+  QUADMPC_MODEL_TYPES(NX);
+  using ProcessCovariance = ProcessCovarianceN<NX>;
+  using MeasurementCovariance = MeasurementCovarianceN<NX>;
   const Eigen::Matrix<double, kStates, kAugmented> C = Eigen::Matrix<double, kStates, kAugmented>::Identity();
   const MeasurementCovariance S = C * P * C.transpose() + V;
   const Eigen::Matrix<double, kAugmented, kStates> M = P * C.transpose() * S.inverse();
   const ProcessCovariance Pc = P - M * C * P;
   return 0.5 * (Pc + Pc.transpose());
 }
+
+#define QUADMPC_KALMAN_INSTANTIATE(NX)                                                              \
+  template ProcessCovarianceN<NX> process_covariance<NX>(const KalmanConfig&, double);              \
+  template MeasurementCovarianceN<NX> measurement_covariance<NX>(double, double);                   \
+  template BasicObserverDesign<NX> design_kalman(const model::BasicDiscreteModel<NX>&,              \
+                                                 const ProcessCovarianceN<NX>&,                     \
+                                                 const MeasurementCovarianceN<NX>&);                \
+  template ProcessCovarianceN<NX> corrected_covariance(const ProcessCovarianceN<NX>&,               \
+                                                       const MeasurementCovarianceN<NX>&);
+QUADMPC_KALMAN_INSTANTIATE(kPaperStates)
+QUADMPC_KALMAN_INSTANTIATE(kFullStates)
+#undef QUADMPC_KALMAN_INSTANTIATE
 
 }  // namespace quadmpc::observer

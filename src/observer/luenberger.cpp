@@ -10,27 +10,32 @@
 
 namespace quadmpc::observer {
 
-AugmentedModel augment(const model::DiscreteModel& m) {
-  AugmentedModel a;
+template <int NX>
+BasicAugmentedModel<NX> augment(const model::BasicDiscreteModel<NX>& m) {
+  QUADMPC_MODEL_TYPES(NX);
+  BasicAugmentedModel<NX> a;
   a.A.setZero();
-  a.A.topLeftCorner<kStates, kStates>() = m.A;
-  a.A.topRightCorner<kStates, kDisturbances>() = m.Bd;
-  a.A.bottomRightCorner<kDisturbances, kDisturbances>().setIdentity();
+  a.A.template topLeftCorner<kStates, kStates>() = m.A;
+  a.A.template topRightCorner<kStates, kDisturbances>() = m.Bd;
+  a.A.template bottomRightCorner<kDisturbances, kDisturbances>().setIdentity();
   a.B.setZero();
-  a.B.topRows<kStates>() = m.B;
+  a.B.template topRows<kStates>() = m.B;
   a.C.setZero();
-  a.C.leftCols<kStates>().setIdentity();
+  a.C.template leftCols<kStates>().setIdentity();
   return a;
 }
 
 namespace {
 
 /// The kDecoupled gain (see the header). Returns an error text, empty on success.
-std::string decoupled_gain(const model::DiscreteModel& m, const std::vector<std::complex<double>>& eig,
-                           ObserverGainMatrix& L) {
-  if (eig.size() != static_cast<std::size_t>(kAugmented)) return "expected 13 eigenvalues";
+/// eig: the paper's 13 modes (the full model's psi and r take kYawObserverEigenvalues).
+template <int NX>
+std::string decoupled_gain(const model::BasicDiscreteModel<NX>& m, const std::vector<std::complex<double>>& eig,
+                           ObserverGainMatrixN<NX>& L) {
+  QUADMPC_MODEL_TYPES(NX);
+  if (eig.size() != static_cast<std::size_t>(ModelTypes<kPaperStates>::kAugmented)) return "expected 13 eigenvalues";
   // Velocity rows of B_d must be diagonal: each wind axis drives its own velocity.
-  const Matrix3 Bv = m.Bd.block<3, 3>(state_index::kVx, 0);
+  const Matrix3 Bv = m.Bd.template block<3, 3>(state_index::kVx, 0);
   if ((Bv - Matrix3(Bv.diagonal().asDiagonal())).cwiseAbs().maxCoeff() > 1e-12 ||
       (Bv.diagonal().array().abs() < 1e-12).any())
     return "the decoupled design needs a diagonal velocity block of B_d";
@@ -62,6 +67,10 @@ std::string decoupled_gain(const model::DiscreteModel& m, const std::vector<std:
   const int others[7] = {state_index::kX, state_index::kY, state_index::kZ, state_index::kPhi,
                          state_index::kTheta, state_index::kPhiDot, state_index::kThetaDot};
   for (int i = 0; i < 7; ++i) lambda(others[i]) = rest[static_cast<std::size_t>(i)];
+  if constexpr (NX == kFullStates) {
+    lambda(state_index::kPsi) = kYawObserverEigenvalues[0];
+    lambda(state_index::kR) = kYawObserverEigenvalues[1];
+  }
   Matrix3 G = Matrix3::Zero();
   for (int axis = 0; axis < 3; ++axis) {
     const auto [m1, m2] = pairs[static_cast<std::size_t>(axis)];
@@ -70,25 +79,28 @@ std::string decoupled_gain(const model::DiscreteModel& m, const std::vector<std:
     lambda(state_index::kVx + axis) = lambda_v;
     G(axis, axis) = (det - lambda_v) / Bv(axis, axis);  // det = lambda_v + b g
   }
-  L.topRows<kStates>() = m.A - StateMatrix(lambda.asDiagonal());
-  L.bottomRows<kDisturbances>().setZero();
-  L.block<3, 3>(kStates, state_index::kVx) = G;
+  L.template topRows<kStates>() = m.A - StateMatrix(lambda.asDiagonal());
+  L.template bottomRows<kDisturbances>().setZero();
+  L.template block<3, 3>(kStates, state_index::kVx) = G;
   return "";
 }
 
 }  // namespace
 
-ObserverDesign design_observer(const model::DiscreteModel& m,
-                               const std::vector<std::complex<double>>& eigenvalues,
-                               ObserverDesignMethod method) {
-  ObserverDesign d;
-  const AugmentedModel a = augment(m);
+template <int NX>
+BasicObserverDesign<NX> design_observer(const model::BasicDiscreteModel<NX>& m,
+                                        const std::vector<std::complex<double>>& configured,
+                                        ObserverDesignMethod method) {
+  QUADMPC_MODEL_TYPES(NX);
+  BasicObserverDesign<NX> d;
+  const BasicAugmentedModel<NX> a = augment(m);
+  const std::vector<std::complex<double>> eigenvalues = observer_eigenvalues<NX>(configured);
   const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(kStates, kStates);
   const Eigen::MatrixXd Cd = Eigen::MatrixXd::Zero(kStates, kDisturbances);
   d.observability_rank = design::observability_rank(m.A, C);
   d.hautus_rank = design::hautus_observability_rank(m.A, m.Bd, C, Cd);
   if (method == ObserverDesignMethod::kDecoupled) {
-    d.error = decoupled_gain(m, eigenvalues, d.L);
+    d.error = decoupled_gain(m, configured, d.L);
     if (!d.error.empty()) return d;
     const AugmentedMatrix closed = a.A - d.L * a.C;
     Eigen::EigenSolver<AugmentedMatrix> es(closed);
@@ -109,17 +121,30 @@ ObserverDesign design_observer(const model::DiscreteModel& m,
   return d;
 }
 
-LuenbergerObserver::LuenbergerObserver(const AugmentedModel& model, const ObserverGainMatrix& L)
+template <int NX>
+BasicLuenbergerObserver<NX>::BasicLuenbergerObserver(const AugmentedModel& model, const ObserverGainMatrix& L)
     : model_(model), Lf_(model.A.partialPivLu().solve(L)) {}
 
-void LuenbergerObserver::reset(const StateVector& y0) {
-  z_.head<kStates>() = y0;
-  z_.tail<kDisturbances>().setZero();
+template <int NX>
+void BasicLuenbergerObserver<NX>::reset(const StateVector& y0) {
+  z_.template head<kStates>() = y0;
+  z_.template tail<kDisturbances>().setZero();
 }
 
-void LuenbergerObserver::update(const InputVector& u_prev, const StateVector& y) {
+template <int NX>
+void BasicLuenbergerObserver<NX>::update(const InputVector& u_prev, const StateVector& y) {
   const AugmentedVector predicted = model_.A * z_ + model_.B * u_prev;
   z_ = predicted + Lf_ * (y - model_.C * predicted);
 }
+
+#define QUADMPC_OBSERVER_INSTANTIATE(NX)                                                        \
+  template BasicAugmentedModel<NX> augment(const model::BasicDiscreteModel<NX>&);               \
+  template BasicObserverDesign<NX> design_observer(const model::BasicDiscreteModel<NX>&,        \
+                                                   const std::vector<std::complex<double>>&,    \
+                                                   ObserverDesignMethod);                       \
+  template class BasicLuenbergerObserver<NX>;
+QUADMPC_OBSERVER_INSTANTIATE(kPaperStates)
+QUADMPC_OBSERVER_INSTANTIATE(kFullStates)
+#undef QUADMPC_OBSERVER_INSTANTIATE
 
 }  // namespace quadmpc::observer

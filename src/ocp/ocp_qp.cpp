@@ -88,7 +88,9 @@ bool is_symmetric(const Eigen::Matrix<double, n, n>& m) {
 
 }  // namespace
 
-void OcpSolution::resize_like(const OcpQp& qp) {
+template <int NX>
+void BasicOcpSolution<NX>::resize_like(const BasicOcpQp<NX>& qp) {
+  using Stage = BasicStage<NX>;
   const int N = qp.horizon;
   assert(N >= 0 && static_cast<int>(qp.stages.size()) >= N + 1);
   x.resize(N + 1);
@@ -123,7 +125,11 @@ void OcpSolution::resize_like(const OcpQp& qp) {
   mu_terminal = 0.0;
 }
 
-double objective(const OcpQp& qp, const OcpSolution& sol) {
+template <int NX>
+double objective(const BasicOcpQp<NX>& qp, const BasicOcpSolution<NX>& sol) {
+  QUADMPC_MODEL_TYPES(NX);
+  using Stage = BasicStage<NX>;
+  using TerminalSet [[maybe_unused]] = BasicTerminalSet<NX>;
   const int N = qp.horizon;
   double f = 0.0;
   for (int k = 0; k <= N; ++k) {
@@ -144,7 +150,11 @@ double KktResiduals::max() const {
   return worst(worst(stationarity, primal), worst(dual, complementarity));
 }
 
-KktResiduals kkt_residuals(const OcpQp& qp, const OcpSolution& sol) {
+template <int NX>
+KktResiduals kkt_residuals(const BasicOcpQp<NX>& qp, const BasicOcpSolution<NX>& sol) {
+  QUADMPC_MODEL_TYPES(NX);
+  using Stage = BasicStage<NX>;
+  using TerminalSet [[maybe_unused]] = BasicTerminalSet<NX>;
   const int N = qp.horizon;
   assert(static_cast<int>(sol.x.size()) == N + 1 && static_cast<int>(sol.u.size()) == N);
   KktResiduals r;
@@ -220,7 +230,11 @@ KktResiduals kkt_residuals(const OcpQp& qp, const OcpSolution& sol) {
   return r;
 }
 
-std::string validate(const OcpQp& qp, std::span<const std::uint8_t> checked) {
+template <int NX>
+std::string validate(const BasicOcpQp<NX>& qp, std::span<const std::uint8_t> checked) {
+  QUADMPC_MODEL_TYPES(NX);
+  using Stage = BasicStage<NX>;
+  using TerminalSet [[maybe_unused]] = BasicTerminalSet<NX>;
   // The stream is made only when a check fails (constructing one costs more than the checks).
   std::optional<std::ostringstream> stream;
   const auto err = [&]() -> std::ostringstream& {
@@ -293,5 +307,14 @@ std::string validate(const OcpQp& qp, std::span<const std::uint8_t> checked) {
   }
   return {};
 }
+
+#define QUADMPC_OCP_INSTANTIATE(NX)                                                        \
+  template struct BasicOcpSolution<NX>;                                                    \
+  template double objective(const BasicOcpQp<NX>&, const BasicOcpSolution<NX>&);           \
+  template KktResiduals kkt_residuals(const BasicOcpQp<NX>&, const BasicOcpSolution<NX>&); \
+  template std::string validate(const BasicOcpQp<NX>&, std::span<const std::uint8_t>);
+QUADMPC_OCP_INSTANTIATE(kPaperStates)
+QUADMPC_OCP_INSTANTIATE(kFullStates)
+#undef QUADMPC_OCP_INSTANTIATE
 
 }  // namespace quadmpc::ocp

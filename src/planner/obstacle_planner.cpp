@@ -32,7 +32,7 @@ const Plan& ObstaclePlanner::plan(const Eigen::Vector2d& p_hat_W) {
   return plan_;
 }
 
-TerminalLevel ObstaclePlanner::terminal_level(const StateVector& x_r, const InputVector& u_r) {
+TerminalLevel ObstaclePlanner::terminal_level(const Eigen::Ref<const Eigen::VectorXd>& x_r, const InputVector& u_r) {
   if (frozen_.empty()) {  // the frozen region's halfplanes, built once at the switch
     for (const auto& h : region_) frozen_.push_back({h.normal, h.offset});
     // a'P^-1 a of every row once; each step then only updates the slacks (no allocation).

@@ -236,6 +236,11 @@ void validate_located(const Scenario& s, const std::string& source, const Locati
   FieldChecker fields(check, "", "forest");
   Scenario::fields(fields, s);
 
+  // Only the full model has a yaw state to regulate.
+  if (s.goal_yaw != 0.0 && s.controller.model != ControllerModel::kFull)
+    check.fail("goal.yaw", "yaw goal without a yaw state (expected 0 unless controller.model is full, got " +
+                               format_double(s.goal_yaw) + ")");
+
   // The number of control steps, at the key the user set (duration first).
   if (!(s.control_steps() <= static_cast<double>(kMaxControlSteps))) {
     const std::string key = check.located("duration") || !check.located("controller.dt") ? "duration" : "controller.dt";

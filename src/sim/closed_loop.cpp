@@ -27,7 +27,8 @@ constexpr std::uint64_t kWindStream = 5;
 
 /// The rotor forces [N] for the input deviation u: hover + u, within [0, m g / 2] (the MPC's
 /// bounds; tilt compensation can push past them, and a rotor cannot).
-InputVector rotor_forces(const InputVector& u, double hover, bool tilt_compensation, const StateVector& x_hat) {
+template <int NX>
+InputVector rotor_forces(const InputVector& u, double hover, bool tilt_compensation, const StateVectorN<NX>& x_hat) {
   double hover_k = hover;
   if (tilt_compensation) {
     const double c = std::cos(x_hat(state_index::kPhi)) * std::cos(x_hat(state_index::kTheta));
@@ -38,7 +39,10 @@ InputVector rotor_forces(const InputVector& u, double hover, bool tilt_compensat
 
 }  // namespace
 
-RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, const StepCallback& on_step) {
+template <int NX>
+RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& design,
+                          const std::type_identity_t<BasicStepCallback<NX>>& on_step) {
+  QUADMPC_MODEL_TYPES(NX);
   const auto wall_start = std::chrono::steady_clock::now();
   const ControllerConfig& cfg = s.controller;
   const int steps = static_cast<int>(s.control_steps());
@@ -46,25 +50,28 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
   // The components, as the scenario names them.
   solvers::SolverSettings settings;
   settings.max_iterations = cfg.max_iterations;
-  std::unique_ptr<solvers::QpSolver> solver = solvers::make_solver(cfg.solver, settings);
-  const solvers::FaultInjectingSolver* faults = nullptr;
+  std::unique_ptr<solvers::BasicQpSolver<NX>> solver = solvers::make_solver<NX>(cfg.solver, settings);
+  const solvers::BasicFaultInjectingSolver<NX>* faults = nullptr;
   if (cfg.fault_injection.fraction > 0.0) {
-    auto wrapped = std::make_unique<solvers::FaultInjectingSolver>(std::move(solver), cfg.fault_injection,
+    auto wrapped = std::make_unique<solvers::BasicFaultInjectingSolver<NX>>(std::move(solver), cfg.fault_injection,
                                                                    Random::derive(s.seed, kFaultStream));
     faults = wrapped.get();
     solver = std::move(wrapped);
   }
-  const std::unique_ptr<mpc::Controller> controller =
+  const std::unique_ptr<mpc::BasicController<NX>> controller =
       mpc::make_controller(cfg.type, mpc_model(design, cfg), std::move(solver), settings);
-  const std::unique_ptr<observer::Estimator> estimator =
+  const std::unique_ptr<observer::BasicEstimator<NX>> estimator =
       observer::make_estimator(s.observer, observer::augment(design.discrete), design.observer.L);
   const std::unique_ptr<wind::WindModel> wind = wind::make_wind(s.wind, Random::derive(s.seed, kWindStream));
   planner::ObstaclePlanner planner(s.obstacles, s.goal_position, planner_settings(s, design),
                                    Random(Random::derive(s.seed, kTiltStream)));
-  target::TargetSelector selector;
-  selector.configure(target::SteadyStateModel{design.discrete.A, design.discrete.B, design.discrete.Bd},
-                     target::TargetBounds{design.x_lb, design.x_ub, design.u_lb, design.u_ub},
-                     Eigen::MatrixXd(mpc::yaw_torque_row().transpose()));
+  target::BasicTargetSelector<NX> selector;
+  // The paper model holds the yaw torque at zero; the full one regulates the yaw with it.
+  const Eigen::MatrixXd input_equality =
+      NX == kPaperStates ? Eigen::MatrixXd(mpc::yaw_torque_row().transpose()) : Eigen::MatrixXd(0, kInputs);
+  selector.configure(target::BasicSteadyStateModel<NX>{design.discrete.A, design.discrete.B, design.discrete.Bd},
+                     target::BasicTargetBounds<NX>{design.x_lb, design.x_ub, design.u_lb, design.u_ub},
+                     input_equality);
   Random noise_rng(Random::derive(s.seed, kNoiseStream));
   FlightRecorder recorder(s, steps);
 
@@ -79,13 +86,15 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
 
     // 1. Measurement with seeded Gaussian noise; 2. the estimate (the current measurement
     // corrects the prediction made with the last input).
-    observer::EstimatorInput measured{model::plant_to_model(x), u_prev, model::plant_to_model(x), row.d_true};
+    observer::BasicEstimatorInput<NX> measured{model::plant_to_model<NX>(x), u_prev, model::plant_to_model<NX>(x),
+                                               row.d_true};
     for (int i = 0; i < kStates; ++i)
       measured.y(i) += (i < 3 ? s.noise_position_std : s.noise_other_std) * noise_rng.normal();
-    row.y = measured.y;
+    row.y = measured.y.template head<kPaperStates>();
     if (k == 0) estimator->reset(measured);
     else estimator->update(measured);
-    row.x_hat = estimator->state();
+    const StateVector x_hat = estimator->state();
+    row.x_hat = x_hat.template head<kPaperStates>();
     row.d_hat = estimator->disturbance();
 
     // 3. Halfplanes, stage and intermediate goal about the estimated position.
@@ -96,8 +105,8 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
     row.halfplanes = plan.halfplanes;
 
     // 4. Target for the current goal and the estimated wind; 5. the terminal level about it.
-    const target::TargetResult tr = selector.select(plan.goal_W, row.d_hat);
-    row.x_ref = tr.x_r;
+    const target::BasicTargetResult<NX> tr = selector.select(plan.goal_W, row.d_hat, s.goal_yaw);
+    row.x_ref = tr.x_r.template head<kPaperStates>();
     row.target_exact = tr.exact;
     if (plan.stage2) {
       const planner::TerminalLevel tl = planner.terminal_level(tr.x_r, tr.u_r);
@@ -107,8 +116,8 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
     }
 
     // 6. The controller.
-    mpc::ControlInput in;
-    in.x_hat = row.x_hat;
+    mpc::BasicControlInput<NX> in;
+    in.x_hat = x_hat;
     in.d_hat = row.d_hat;
     in.x_r = tr.x_r;
     in.u_r = tr.u_r;
@@ -129,7 +138,7 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
     facts.fallback = out.fallback;
     InputVector u = out.u;
     if (!u.allFinite()) u.setZero();  // the controller guarantees finiteness; never trust blindly
-    row.F = rotor_forces(u, design.params.hover_force(), cfg.tilt_compensation, row.x_hat);
+    row.F = rotor_forces<NX>(u, design.params.hover_force(), cfg.tilt_compensation, x_hat);
     row.clearance = obstacles::clearance(s.obstacles, s.vehicle.radius, x.head<2>());
     if (on_step) on_step(row, *controller);
     recorder.record(row, facts);
@@ -140,6 +149,17 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
   }
   return recorder.finish(x, faults ? faults->injected() : 0,
                          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
+}
+
+template RunResult run_closed_loop(const Scenario&, const BasicControllerDesign<kPaperStates>&,
+                                   const BasicStepCallback<kPaperStates>&);
+template RunResult run_closed_loop(const Scenario&, const BasicControllerDesign<kFullStates>&,
+                                   const BasicStepCallback<kFullStates>&);
+
+RunResult run_scenario(const Scenario& s, const KeyLocations& where) {
+  return visit_model(s.controller.model, [&](auto nx) {
+    return run_closed_loop(s, design_controller<nx()>(s, where));
+  });
 }
 
 }  // namespace quadmpc::sim

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "quadmpc/common/error.hpp"
 #include "quadmpc/design/rank.hpp"
@@ -10,10 +11,16 @@
 
 namespace quadmpc::sim {
 
-StateMatrix state_weight(const Weights& w) {
-  StateVector d;
-  d << w.position_xy, w.position_xy, w.position_z, w.velocity, w.velocity, w.velocity, w.angle,
-      w.angle, w.angular_rate, w.angular_rate;
+template <int NX>
+StateMatrixN<NX> state_weight(const Weights& w) {
+  StateVectorN<NX> d;
+  if constexpr (NX == kFullStates) {
+    d << w.position_xy, w.position_xy, w.position_z, w.velocity, w.velocity, w.velocity, w.angle,
+        w.angle, w.angular_rate, w.angular_rate, w.angle, w.angular_rate;
+  } else {
+    d << w.position_xy, w.position_xy, w.position_z, w.velocity, w.velocity, w.velocity, w.angle,
+        w.angle, w.angular_rate, w.angular_rate;
+  }
   return d.asDiagonal();
 }
 
@@ -30,13 +37,19 @@ std::vector<design::PositionHalfplane> halfplanes_facing(const Scenario& s, doub
   return out;
 }
 
-ControllerDesign design_controller(const Scenario& s, const KeyLocations& where) {
-  ControllerDesign d;
+template <int NX>
+BasicControllerDesign<NX> design_controller(const Scenario& s, const KeyLocations& where) {
+  QUADMPC_MODEL_TYPES(NX);
+  if (model_states(s.controller.model) != NX)
+    throw std::invalid_argument("design_controller<" + std::to_string(NX) + "> for controller.model: " +
+                                std::string(enum_name(s.controller.model)));
+  BasicControllerDesign<NX> d;
   const auto& c = s.controller;
   d.params = plant::QuadrotorParams::from(s.vehicle, s.gravity);
-  d.continuous = model::linearize_at_hover(d.params);
+  if constexpr (NX == kFullStates) d.continuous = model::linearize_full_at_hover(d.params, s.goal_yaw);
+  else d.continuous = model::linearize_at_hover(d.params);
   d.discrete = model::discretize(d.continuous, c.dt, c.discretization);
-  d.Q = state_weight(c.weights);
+  d.Q = state_weight<NX>(c.weights);
   d.R = input_weight(c.weights);
   d.controllability_rank = design::controllability_rank(d.discrete.A, d.discrete.B);
 
@@ -45,16 +58,16 @@ ControllerDesign design_controller(const Scenario& s, const KeyLocations& where)
     // Whose fault: if the default weights fail on this model too, the model is (its period: the
     // hover model is controllable for any valid vehicle, but a very short period makes the DARE
     // numerically singular); otherwise these weights are.
-    const design::DareResult reference = design::solve_dare(d.discrete.A, d.discrete.B, state_weight(Weights{}),
-                                                            input_weight(Weights{}));
+    const design::BasicDareResult<NX> reference = design::solve_dare<NX>(
+        d.discrete.A, d.discrete.B, state_weight<NX>(Weights{}), input_weight(Weights{}));
     if (!reference.ok)
       throw where.error("controller.dt", "no stabilising Riccati solution at this control period, even with the "
                                          "default weights (" + d.dare.error + ")");
     throw where.error("controller.weights", "no stabilising Riccati solution for these weights (" + d.dare.error + ")");
   }
 
-  d.process_covariance = observer::process_covariance(s.observer.kalman, c.dt);
-  d.measurement_covariance = observer::measurement_covariance(s.noise_position_std, s.noise_other_std);
+  d.process_covariance = observer::process_covariance<NX>(s.observer.kalman, c.dt);
+  d.measurement_covariance = observer::measurement_covariance<NX>(s.noise_position_std, s.noise_other_std);
   d.observer = s.observer.design == ObserverDesignMethod::kKalman
                    ? observer::design_kalman(d.discrete, d.process_covariance, d.measurement_covariance)
                    : observer::design_observer(d.discrete, s.observer.eigenvalues, s.observer.design);
@@ -74,7 +87,8 @@ ControllerDesign design_controller(const Scenario& s, const KeyLocations& where)
   d.inflation = obstacles::inflation(s.vehicle.radius, c.obstacle_margin);
 
   StateVector s_r = StateVector::Zero();
-  s_r.head<3>() = s.goal_position;
+  s_r.template head<3>() = s.goal_position;
+  if constexpr (NX == kFullStates) s_r(state_index::kPsi) = s.goal_yaw;
   const auto rows = design::terminal_constraints(
       s_r, InputVector::Zero(), d.dare.K, c.max_tilt, d.u_lb, d.u_ub,
       halfplanes_facing(s, d.inflation, s.goal_position.head<2>()));
@@ -91,7 +105,8 @@ ControllerDesign design_controller(const Scenario& s, const KeyLocations& where)
   return d;
 }
 
-planner::PlannerSettings planner_settings(const Scenario& s, const ControllerDesign& d) {
+template <int NX>
+planner::PlannerSettings planner_settings(const Scenario& s, const BasicControllerDesign<NX>& d) {
   planner::PlannerSettings p;
   p.inflation = d.inflation;
   p.random_tilt = s.controller.random_tilt;
@@ -105,8 +120,9 @@ planner::PlannerSettings planner_settings(const Scenario& s, const ControllerDes
   return p;
 }
 
-mpc::MpcModel mpc_model(const ControllerDesign& d, const ControllerConfig& cfg) {
-  mpc::MpcModel mm;
+template <int NX>
+mpc::BasicMpcModel<NX> mpc_model(const BasicControllerDesign<NX>& d, const ControllerConfig& cfg) {
+  mpc::BasicMpcModel<NX> mm;
   mm.A = d.discrete.A;
   mm.B = d.discrete.B;
   mm.Bd = d.discrete.Bd;
@@ -121,7 +137,17 @@ mpc::MpcModel mpc_model(const ControllerDesign& d, const ControllerConfig& cfg) 
   mm.soft_penalty = cfg.soft_penalty;
   mm.stage1_horizon = cfg.stage1_horizon;
   mm.stage2_horizon = cfg.stage2_horizon;
+  mm.zero_yaw_torque = NX == kPaperStates;  // the full model regulates the yaw with the torque
   return mm;
 }
+
+#define QUADMPC_DESIGN_INSTANTIATE(NX)                                                                    \
+  template StateMatrixN<NX> state_weight<NX>(const Weights&);                                          \
+  template BasicControllerDesign<NX> design_controller<NX>(const Scenario&, const KeyLocations&);       \
+  template planner::PlannerSettings planner_settings(const Scenario&, const BasicControllerDesign<NX>&); \
+  template mpc::BasicMpcModel<NX> mpc_model(const BasicControllerDesign<NX>&, const ControllerConfig&);
+QUADMPC_DESIGN_INSTANTIATE(kPaperStates)
+QUADMPC_DESIGN_INSTANTIATE(kFullStates)
+#undef QUADMPC_DESIGN_INSTANTIATE
 
 }  // namespace quadmpc::sim

@@ -4,12 +4,15 @@
 
 namespace quadmpc::solvers {
 
-FaultInjectingSolver::FaultInjectingSolver(std::unique_ptr<QpSolver> inner, const FaultInjectionConfig& config,
-                                           std::uint64_t seed)
+template <int NX>
+BasicFaultInjectingSolver<NX>::BasicFaultInjectingSolver(std::unique_ptr<BasicQpSolver<NX>> inner,
+                                                         const FaultInjectionConfig& config, std::uint64_t seed)
     : inner_(std::move(inner)), config_(config), rng_(seed) {}
 
-SolveResult FaultInjectingSolver::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start,
-                                        ocp::OcpSolution& solution) {
+template <int NX>
+SolveResult BasicFaultInjectingSolver<NX>::solve(const ocp::BasicOcpQp<NX>& qp,
+                                                 const ocp::BasicOcpSolution<NX>* warm_start,
+                                                 ocp::BasicOcpSolution<NX>& solution) {
   // Two draws per solve whatever happens, so the fault pattern depends on the seed alone.
   const bool inject = rng_.uniform() < config_.fraction;
   const double which = rng_.uniform();
@@ -35,5 +38,8 @@ SolveResult FaultInjectingSolver::solve(const ocp::OcpQp& qp, const ocp::OcpSolu
   }
   return r;
 }
+
+template class BasicFaultInjectingSolver<kPaperStates>;
+template class BasicFaultInjectingSolver<kFullStates>;
 
 }  // namespace quadmpc::solvers

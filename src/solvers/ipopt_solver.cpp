@@ -64,13 +64,14 @@ std::mutex& mumps_mutex() {
   return m;
 }
 
-class IpoptSolver final : public QpSolver {
+template <int NX>
+class IpoptSolver final : public BasicQpSolver<NX> {
  public:
   IpoptSolver(const SolverSettings& settings, const IpoptOptions& options)
       : settings_(settings), options_(options),
         // No console journal at all unless verbose: nothing can print, banner included.
         app_(new Ipopt::IpoptApplication(/*create_console_out=*/settings.verbose)),
-        tnlp_(new internal::OcpTnlp) {
+        tnlp_(new internal::OcpTnlp<NX>) {
     Ipopt::OptionsList& o = *app_->Options();
     o.SetStringValue("sb", "yes");  // the banner ignores print_level
     o.SetIntegerValue("print_level", settings.verbose ? 5 : 0);
@@ -98,8 +99,8 @@ class IpoptSolver final : public QpSolver {
 
   std::string_view name() const override { return "ipopt"; }
 
-  SolveResult solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start,
-                    ocp::OcpSolution& solution) override {
+  SolveResult solve(const ocp::BasicOcpQp<NX>& qp, const ocp::BasicOcpSolution<NX>* warm_start,
+                    ocp::BasicOcpSolution<NX>& solution) override {
     SolveResult result;
     // Only Ipopt's own exceptions are a solver outcome (OptimizeTNLP catches those of the
     // callbacks itself and returns a status). The project's code on this path throws nothing
@@ -115,8 +116,8 @@ class IpoptSolver final : public QpSolver {
   }
 
  private:
-  void solve_impl(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start,
-                  ocp::OcpSolution& solution, SolveResult& result) {
+  void solve_impl(const ocp::BasicOcpQp<NX>& qp, const ocp::BasicOcpSolution<NX>* warm_start,
+                  ocp::BasicOcpSolution<NX>& solution, SolveResult& result) {
     const std::string invalid = ocp::validate(qp);
     if (!invalid.empty()) {
       result.error = SolveError::kInvalidProblem;
@@ -180,15 +181,20 @@ class IpoptSolver final : public QpSolver {
   SolverSettings settings_;
   IpoptOptions options_;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
-  Ipopt::SmartPtr<internal::OcpTnlp> tnlp_;
+  Ipopt::SmartPtr<internal::OcpTnlp<NX>> tnlp_;
   Ipopt::ApplicationReturnStatus init_status_ = Ipopt::Internal_Error;
 };
 
 }  // namespace
 
-std::unique_ptr<QpSolver> make_ipopt_solver(const SolverSettings& settings,
-                                            const IpoptOptions& options) {
-  return std::make_unique<IpoptSolver>(settings, options);
+template <int NX>
+std::unique_ptr<BasicQpSolver<NX>> make_ipopt_solver(const SolverSettings& settings,
+                                                     const IpoptOptions& options) {
+  return std::make_unique<IpoptSolver<NX>>(settings, options);
 }
+template std::unique_ptr<BasicQpSolver<kPaperStates>> make_ipopt_solver(const SolverSettings&,
+                                                                       const IpoptOptions&);
+template std::unique_ptr<BasicQpSolver<kFullStates>> make_ipopt_solver(const SolverSettings&,
+                                                                      const IpoptOptions&);
 
 }  // namespace quadmpc::solvers

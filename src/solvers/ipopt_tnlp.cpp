@@ -25,15 +25,17 @@ Eigen::Map<const Eigen::Matrix<double, n, 1>> seg(const double* x, int offset) {
 }
 
 /// The warm start's stage-k general-row parts are usable when their sizes match.
-bool rows_match(const ocp::OcpSolution& w, const ocp::Stage& st, int k) {
+template <int NX>
+bool rows_match(const ocp::BasicOcpSolution<NX>& w, const ocp::BasicStage<NX>& st, int k) {
   const int ng = st.num_general();
   return w.s[k].size() == ng && w.mu_g[k].size() == ng && w.mu_s[k].size() == ng;
 }
 
 }  // namespace
 
-void OcpTnlp::set_problem(const ocp::OcpQp& qp, const ocp::OcpSolution* warm,
-                          ocp::OcpSolution& out) {
+template <int NX>
+void OcpTnlp<NX>::set_problem(const OcpQp& qp, const OcpSolution* warm,
+                          OcpSolution& out) {
   const int N = qp.horizon;
   qp_ = &qp;
   out_ = &out;
@@ -54,7 +56,7 @@ void OcpTnlp::set_problem(const ocp::OcpQp& qp, const ocp::OcpSolution* warm,
   int var = 0;
   int row = kStates;  // rows 0..nx-1: x_0 = x0
   for (int k = 0; k <= N; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const ocp::BasicStage<NX>& st = qp.stages[k];
     StageLayout& L = layout_[k];
     L.x = var;
     var += kStates;
@@ -79,13 +81,14 @@ void OcpTnlp::set_problem(const ocp::OcpQp& qp, const ocp::OcpSolution* warm,
   for_each_hessian(1.0, 1.0, [this](int, int, double) { ++nnz_hess_; });
 }
 
+template <int NX>
 template <typename Emit>
-void OcpTnlp::for_each_jacobian(const double* x, Emit&& emit) const {
-  const ocp::OcpQp& qp = *qp_;
+void OcpTnlp<NX>::for_each_jacobian(const double* x, Emit&& emit) const {
+  const OcpQp& qp = *qp_;
   const int N = qp.horizon;
   for (int i = 0; i < kStates; ++i) emit(i, layout_[0].x + i, 1.0);
   for (int k = 0; k <= N; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const ocp::BasicStage<NX>& st = qp.stages[k];
     const StageLayout& L = layout_[k];
     const bool terminal = (k == N);
     if (!terminal) {
@@ -121,13 +124,14 @@ void OcpTnlp::for_each_jacobian(const double* x, Emit&& emit) const {
   }
 }
 
+template <int NX>
 template <typename Emit>
-void OcpTnlp::for_each_hessian(double obj_factor, double lambda_terminal, Emit&& emit) const {
-  const ocp::OcpQp& qp = *qp_;
+void OcpTnlp<NX>::for_each_hessian(double obj_factor, double lambda_terminal, Emit&& emit) const {
+  const OcpQp& qp = *qp_;
   const int N = qp.horizon;
   const bool with_p = terminal_row_ >= 0;
   for (int k = 0; k <= N; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const ocp::BasicStage<NX>& st = qp.stages[k];
     const StageLayout& L = layout_[k];
     const bool terminal = (k == N);
     for (int i = 0; i < kStates; ++i)
@@ -145,7 +149,8 @@ void OcpTnlp::for_each_hessian(double obj_factor, double lambda_terminal, Emit&&
   }
 }
 
-bool OcpTnlp::get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+template <int NX>
+bool OcpTnlp<NX>::get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                            IndexStyleEnum& index_style) {
   n = n_;
   m = m_;
@@ -155,14 +160,15 @@ bool OcpTnlp::get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_la
   return true;
 }
 
-bool OcpTnlp::get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
+template <int NX>
+bool OcpTnlp<NX>::get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
                               Number* g_u) {
-  const ocp::OcpQp& qp = *qp_;
+  const OcpQp& qp = *qp_;
   const int N = qp.horizon;
   assert(n == n_ && m == m_);
   for (int i = 0; i < kStates; ++i) g_l[i] = g_u[i] = qp.x0(i);
   for (int k = 0; k <= N; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const ocp::BasicStage<NX>& st = qp.stages[k];
     const StageLayout& L = layout_[k];
     const bool terminal = (k == N);
     for (int i = 0; i < kStates; ++i) {
@@ -194,14 +200,15 @@ bool OcpTnlp::get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number
   return true;
 }
 
-bool OcpTnlp::get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L,
+template <int NX>
+bool OcpTnlp<NX>::get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L,
                                  Number* z_U, Index m, bool init_lambda, Number* lambda) {
-  const ocp::OcpQp& qp = *qp_;
+  const OcpQp& qp = *qp_;
   const int N = qp.horizon;
-  const ocp::OcpSolution* w = warm_;
+  const OcpSolution* w = warm_;
   if ((init_z || init_lambda) && w == nullptr) return false;  // only asked for warm starts
   for (int k = 0; k <= N; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const ocp::BasicStage<NX>& st = qp.stages[k];
     const StageLayout& L = layout_[k];
     const bool terminal = (k == N);
     const bool rows_ok = w != nullptr && rows_match(*w, st, k);
@@ -245,12 +252,13 @@ bool OcpTnlp::get_starting_point(Index n, bool init_x, Number* x, bool init_z, N
   return true;
 }
 
-bool OcpTnlp::eval_f(Index n, const Number* x, bool new_x, Number& obj_value) {
-  const ocp::OcpQp& qp = *qp_;
+template <int NX>
+bool OcpTnlp<NX>::eval_f(Index n, const Number* x, bool new_x, Number& obj_value) {
+  const OcpQp& qp = *qp_;
   const int N = qp.horizon;
   double f = 0.0;
   for (int k = 0; k <= N; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const ocp::BasicStage<NX>& st = qp.stages[k];
     const StageLayout& L = layout_[k];
     const auto xk = seg<kStates>(x, L.x);
     f += 0.5 * xk.dot(st.Q * xk) + st.q.dot(xk);
@@ -265,11 +273,12 @@ bool OcpTnlp::eval_f(Index n, const Number* x, bool new_x, Number& obj_value) {
   return true;
 }
 
-bool OcpTnlp::eval_grad_f(Index n, const Number* x, bool new_x, Number* grad_f) {
-  const ocp::OcpQp& qp = *qp_;
+template <int NX>
+bool OcpTnlp<NX>::eval_grad_f(Index n, const Number* x, bool new_x, Number* grad_f) {
+  const OcpQp& qp = *qp_;
   const int N = qp.horizon;
   for (int k = 0; k <= N; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const ocp::BasicStage<NX>& st = qp.stages[k];
     const StageLayout& L = layout_[k];
     Eigen::Map<StateVector> gx(grad_f + L.x);
     gx = st.Q * seg<kStates>(x, L.x) + st.q;
@@ -283,13 +292,14 @@ bool OcpTnlp::eval_grad_f(Index n, const Number* x, bool new_x, Number* grad_f) 
   return true;
 }
 
-bool OcpTnlp::eval_g(Index n, const Number* x, bool new_x, Index m, Number* g) {
-  const ocp::OcpQp& qp = *qp_;
+template <int NX>
+bool OcpTnlp<NX>::eval_g(Index n, const Number* x, bool new_x, Index m, Number* g) {
+  const OcpQp& qp = *qp_;
   const int N = qp.horizon;
   Eigen::Map<StateVector> g_init(g);
   g_init = seg<kStates>(x, layout_[0].x);
   for (int k = 0; k <= N; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const ocp::BasicStage<NX>& st = qp.stages[k];
     const StageLayout& L = layout_[k];
     const bool terminal = (k == N);
     const auto xk = seg<kStates>(x, L.x);
@@ -313,7 +323,8 @@ bool OcpTnlp::eval_g(Index n, const Number* x, bool new_x, Index m, Number* g) {
   return true;
 }
 
-bool OcpTnlp::eval_jac_g(Index n, const Number* x, bool new_x, Index m, Index nele_jac,
+template <int NX>
+bool OcpTnlp<NX>::eval_jac_g(Index n, const Number* x, bool new_x, Index m, Index nele_jac,
                          Index* iRow, Index* jCol, Number* values) {
   int idx = 0;
   if (values == nullptr) {
@@ -329,7 +340,8 @@ bool OcpTnlp::eval_jac_g(Index n, const Number* x, bool new_x, Index m, Index ne
   return true;
 }
 
-bool OcpTnlp::eval_h(Index n, const Number* x, bool new_x, Number obj_factor, Index m,
+template <int NX>
+bool OcpTnlp<NX>::eval_h(Index n, const Number* x, bool new_x, Number obj_factor, Index m,
                      const Number* lambda, bool new_lambda, Index nele_hess, Index* iRow,
                      Index* jCol, Number* values) {
   int idx = 0;
@@ -347,19 +359,20 @@ bool OcpTnlp::eval_h(Index n, const Number* x, bool new_x, Number obj_factor, In
   return true;
 }
 
-void OcpTnlp::finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x,
+template <int NX>
+void OcpTnlp<NX>::finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x,
                                 const Number* z_L, const Number* z_U, Index m, const Number* g,
                                 const Number* lambda, Number obj_value,
                                 const Ipopt::IpoptData* ip_data,
                                 Ipopt::IpoptCalculatedQuantities* ip_cq) {
-  const ocp::OcpQp& qp = *qp_;
+  const OcpQp& qp = *qp_;
   const int N = qp.horizon;
-  ocp::OcpSolution& out = *out_;
+  OcpSolution& out = *out_;
   // Multipliers of infinite bounds are zero by convention (Ipopt's are zero too, but say so).
   auto bound_mult = [](double bound, double z) { return std::isfinite(bound) ? z : 0.0; };
   out.lam0 = -seg<kStates>(lambda, 0);
   for (int k = 0; k <= N; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const ocp::BasicStage<NX>& st = qp.stages[k];
     const StageLayout& L = layout_[k];
     const bool terminal = (k == N);
     out.x[k] = seg<kStates>(x, L.x);
@@ -386,5 +399,8 @@ void OcpTnlp::finalize_solution(Ipopt::SolverReturn status, Index n, const Numbe
   out.mu_terminal = terminal_row_ >= 0 ? lambda[terminal_row_] : 0.0;
   finalized_ = true;
 }
+
+template class OcpTnlp<kPaperStates>;
+template class OcpTnlp<kFullStates>;
 
 }  // namespace quadmpc::solvers::internal

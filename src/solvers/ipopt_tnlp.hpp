@@ -1,7 +1,7 @@
 #pragma once
 // Internal: the OcpQp as an Ipopt TNLP (sparse, exact first and second derivatives).
 //
-// Variables, stage by stage: [x_k (10), u_k (4, k < N), s_k (one per soft row of stage k)].
+// Variables, stage by stage: [x_k (NX), u_k (4, k < N), s_k (one per soft row of stage k)].
 // Constraints:
 //   x_0                                   in [x0, x0]      (lambda = -lam0)
 //   A_k x_k + B_k u_k - x_{k+1}           in [-b_k, -b_k]  (lambda = pi_k)
@@ -25,13 +25,18 @@
 
 namespace quadmpc::solvers::internal {
 
+template <int NX>
 class OcpTnlp : public Ipopt::TNLP {
  public:
+  QUADMPC_MODEL_TYPES(NX);
+  using OcpQp = ocp::BasicOcpQp<NX>;
+  using OcpSolution = ocp::BasicOcpSolution<NX>;
+
   /// Points the TNLP at the problem of the next OptimizeTNLP call (all pointers must outlive
   /// it; warm may be null) and lays out the variables and constraints. No allocation once the
   /// buffers have grown to the largest problem seen.
-  void set_problem(const ocp::OcpQp& qp, const ocp::OcpSolution* warm,
-                   ocp::OcpSolution& out);
+  void set_problem(const OcpQp& qp, const OcpSolution* warm,
+                   OcpSolution& out);
   bool finalized() const { return finalized_; }
   /// Whether set_problem kept the warm start (it is dropped when its horizon differs).
   bool has_warm_start() const { return warm_ != nullptr; }
@@ -78,9 +83,9 @@ class OcpTnlp : public Ipopt::TNLP {
   template <typename Emit>
   void for_each_hessian(double obj_factor, double lambda_terminal, Emit&& emit) const;
 
-  const ocp::OcpQp* qp_ = nullptr;
-  const ocp::OcpSolution* warm_ = nullptr;  ///< checked for sizes in set_problem
-  ocp::OcpSolution* out_ = nullptr;
+  const OcpQp* qp_ = nullptr;
+  const OcpSolution* warm_ = nullptr;  ///< checked for sizes in set_problem
+  OcpSolution* out_ = nullptr;
   std::vector<StageLayout> layout_;
   int n_ = 0, m_ = 0, nnz_jac_ = 0, nnz_hess_ = 0;
   int terminal_row_ = -1;  ///< -1 when the terminal set is inactive

@@ -23,12 +23,15 @@ std::string_view to_string(SolveError error) {
   return "unknown";
 }
 
-std::unique_ptr<QpSolver> make_solver(SolverKind kind, const SolverSettings& settings) {
+template <int NX>
+std::unique_ptr<BasicQpSolver<NX>> make_solver(SolverKind kind, const SolverSettings& settings) {
   switch (kind) {
-    case SolverKind::kIpopt: return make_ipopt_solver(settings);
-    case SolverKind::kRiccati: return make_riccati_solver(settings);
+    case SolverKind::kIpopt: return make_ipopt_solver<NX>(settings);
+    case SolverKind::kRiccati: return make_riccati_solver<NX>(settings, RiccatiOptions{});
   }
   return nullptr;
 }
+template std::unique_ptr<BasicQpSolver<kPaperStates>> make_solver(SolverKind, const SolverSettings&);
+template std::unique_ptr<BasicQpSolver<kFullStates>> make_solver(SolverKind, const SolverSettings&);
 
 }  // namespace quadmpc::solvers

@@ -24,8 +24,10 @@ struct LoadedScenario {
 LoadedScenario load(const std::string& path, const std::vector<std::string>& overrides);
 
 /// `quadmpc analyze` as JSON and as text.
-nlohmann::json analysis_json(const Scenario& s, const sim::ControllerDesign& d);
-std::string analysis_text(const Scenario& s, const sim::ControllerDesign& d);
+template <int NX>
+nlohmann::json analysis_json(const Scenario& s, const sim::BasicControllerDesign<NX>& d);
+template <int NX>
+std::string analysis_text(const Scenario& s, const sim::BasicControllerDesign<NX>& d);
 
 std::string summary_text(const sim::Summary& s, const std::filesystem::path& out_dir);
 

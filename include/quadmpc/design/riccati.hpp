@@ -3,6 +3,7 @@
 // (docs/model.md: P from the DARE of (A, B, Q, R)).
 #include <Eigen/Core>
 #include <string>
+#include <type_traits>
 
 #include "quadmpc/common/types.hpp"
 
@@ -12,14 +13,16 @@ namespace quadmpc::design {
 ///   P = A'PA - A'PB (R + B'PB)^-1 B'PA + Q,   K = (R + B'PB)^-1 B'PA,   u = -K e.
 /// Solver failures (not stabilisable, ill-posed) are reported by ok = false and error,
 /// never thrown.
-struct DareResult {
-  StateMatrix P = StateMatrix::Zero();  ///< symmetric, PSD (PD when Q is PD)
-  GainMatrix K = GainMatrix::Zero();    ///< LQR gain, u = -K e
+template <int NX>
+struct BasicDareResult {
+  StateMatrixN<NX> P = StateMatrixN<NX>::Zero();  ///< symmetric, PSD (PD when Q is PD)
+  GainMatrixN<NX> K = GainMatrixN<NX>::Zero();    ///< LQR gain, u = -K e
   double residual = 0.0;  ///< max|A'PA - P - A'PB(R+B'PB)^-1 B'PA + Q| / max(max|P|, max|Q|)
   double closed_loop_spectral_radius = 0.0;  ///< rho(A - B K), < 1 when ok
   bool ok = false;
   std::string error;  ///< empty when ok
 };
+using DareResult = BasicDareResult<kStates>;
 
 /// Same result with dynamic sizes, for any (n, m).
 struct DareResultXd {
@@ -39,8 +42,9 @@ inline constexpr double kDareResidualTolerance = 1e-8;
 /// rho(A - BK) < 1. Q must be symmetric PSD (its PSD-ness is not checked).
 /// Throws std::invalid_argument on inconsistent dimensions, non-finite entries, a
 /// non-symmetric Q or R, or an R that is not positive definite.
-DareResult solve_dare(const StateMatrix& A, const InputMatrix& B, const StateMatrix& Q,
-                      const InputWeightMatrix& R);
+template <int NX>
+BasicDareResult<NX> solve_dare(const StateMatrixN<NX>& A, const std::type_identity_t<InputMatrixN<NX>>& B,
+                               const std::type_identity_t<StateMatrixN<NX>>& Q, const InputWeightMatrix& R);
 
 /// Dynamic-size overload: A n x n, B n x m, Q n x n, R m x m.
 DareResultXd solve_dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,

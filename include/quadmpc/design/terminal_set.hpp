@@ -52,7 +52,7 @@ struct PositionHalfplane {
 /// Order: tilt rows, then input rows (upper, lower per input), then halfplanes.
 /// max_tilt [rad]; u_lb, u_ub [N] deviation from hover (paper: -+ m g / 4).
 std::vector<DeviationConstraint> terminal_constraints(
-    const StateVector& s_r, const InputVector& u_r, const GainMatrix& K, double max_tilt,
+    const Eigen::Ref<const Eigen::VectorXd>& s_r, const InputVector& u_r, const Eigen::MatrixXd& K, double max_tilt,
     const InputVector& u_lb, const InputVector& u_ub,
     const std::vector<PositionHalfplane>& halfplanes);
 
@@ -63,7 +63,7 @@ inline std::size_t terminal_constraint_count(std::size_t halfplanes) {
 
 /// The slacks b of terminal_constraints' rows (same order, same formulas) into b, which must
 /// hold terminal_constraint_count(halfplanes.size()) entries.
-void terminal_slacks(const StateVector& s_r, const InputVector& u_r, double max_tilt,
+void terminal_slacks(const Eigen::Ref<const Eigen::VectorXd>& s_r, const InputVector& u_r, double max_tilt,
                      const InputVector& u_lb, const InputVector& u_ub,
                      const std::vector<PositionHalfplane>& halfplanes, std::span<double> b);
 
@@ -75,14 +75,14 @@ void terminal_slacks(const StateVector& s_r, const InputVector& u_r, double max_
 /// The constructor throws as largest_terminal_level does.
 class TerminalLevelTable {
  public:
-  TerminalLevelTable(const Eigen::MatrixXd& P, const GainMatrix& K, double max_tilt,
+  TerminalLevelTable(const Eigen::MatrixXd& P, const Eigen::MatrixXd& K, double max_tilt,
                      const InputVector& u_lb, const InputVector& u_ub,
                      std::vector<PositionHalfplane> halfplanes);
   struct Level {
     double c_max = std::numeric_limits<double>::infinity();
     int binding_index = -1;  ///< -1 if nothing binds
   };
-  Level level(const StateVector& s_r, const InputVector& u_r);
+  Level level(const Eigen::Ref<const Eigen::VectorXd>& s_r, const InputVector& u_r);
   const std::string& name(int row) const { return names_.at(static_cast<std::size_t>(row)); }
 
  private:

@@ -2,6 +2,7 @@
 // The controller as a component chosen by name (controller.type): from what the loop knows at a
 // step (estimate, target, the planner's constraints) to the rotor force deviation to apply.
 #include <memory>
+#include <type_traits>
 #include <string_view>
 
 #include "quadmpc/common/types.hpp"
@@ -13,7 +14,9 @@
 namespace quadmpc::mpc {
 
 /// The constant data of a controller (from the scenario's design).
-struct MpcModel {
+template <int NX>
+struct BasicMpcModel {
+  QUADMPC_MODEL_TYPES(NX);
   StateMatrix A;
   InputMatrix B;
   DisturbanceMatrix Bd;
@@ -26,14 +29,18 @@ struct MpcModel {
   double soft_penalty = 1e3;  ///< L1 weight of a halfplane violation [1/m]
   int stage1_horizon = 10;
   int stage2_horizon = 30;
-  bool zero_yaw_torque = true;  ///< E u = 0 with E = yaw_torque_row()'
+  bool zero_yaw_torque = true;  ///< E u = 0 with E = yaw_torque_row()' (paper; the full model
+                                ///< regulates the yaw and has no such row)
 };
+using MpcModel = BasicMpcModel<kStates>;
 
 /// Yaw torque in units of kappa: kappa (F1 - F2 + F3 - F4) = kappa e'u, so e'u = 0 keeps yaw still.
 inline InputVector yaw_torque_row() { return InputVector(1.0, -1.0, 1.0, -1.0); }
 
 /// What the loop knows at this step.
-struct ControlInput {
+template <int NX>
+struct BasicControlInput {
+  QUADMPC_MODEL_TYPES(NX);
   StateVector x_hat = StateVector::Zero();       ///< estimated model state
   DisturbanceVector d_hat = DisturbanceVector::Zero();  ///< estimated wind [m/s^2]
   StateVector x_r = StateVector::Zero();         ///< target state
@@ -42,6 +49,7 @@ struct ControlInput {
   bool stage2 = false;          ///< horizon N2 with terminal cost P and terminal set
   double terminal_level = 0.0;  ///< c of e'Pe <= c (stage 2; <= 0 disables the set)
 };
+using ControlInput = BasicControlInput<kStates>;
 
 enum class InputSource {
   kOptimal,       ///< first input of a successful solve
@@ -64,34 +72,41 @@ struct ControlOutput {
 
 /// A controller. The QP accessors serve recording and tests; controllers that solve no QP
 /// return null.
-class Controller {
+template <int NX>
+class BasicController {
  public:
-  virtual ~Controller() = default;
+  virtual ~BasicController() = default;
   /// One control step.
-  virtual ControlOutput step(const ControlInput& in) = 0;
+  virtual ControlOutput step(const BasicControlInput<NX>& in) = 0;
   /// The QP solved at the last step, and the warm start given to that solve (null when cold).
-  virtual const ocp::OcpQp* last_qp() const { return nullptr; }
-  virtual const ocp::OcpSolution* last_qp_warm_start() const { return nullptr; }
+  virtual const ocp::BasicOcpQp<NX>* last_qp() const { return nullptr; }
+  virtual const ocp::BasicOcpSolution<NX>* last_qp_warm_start() const { return nullptr; }
 };
+using Controller = BasicController<kStates>;
 
-/// u_r - K (x_hat - x_r), with the yaw torque projected out and clipped to the input bounds.
-InputVector lqr_law(const MpcModel& model, const ControlInput& in);
+/// u_r - K (x_hat - x_r), with the yaw torque projected out (when model.zero_yaw_torque) and
+/// clipped to the input bounds.
+template <int NX>
+InputVector lqr_law(const BasicMpcModel<NX>& model, const BasicControlInput<NX>& in);
 
 /// The LQR law about the selected target, no obstacle handling: the baseline that shows what the
 /// MPC buys.
-class LqrController final : public Controller {
+template <int NX>
+class BasicLqrController final : public BasicController<NX> {
  public:
-  explicit LqrController(const MpcModel& model) : model_(model) {}
-  ControlOutput step(const ControlInput& in) override;
+  explicit BasicLqrController(const BasicMpcModel<NX>& model) : model_(model) {}
+  ControlOutput step(const BasicControlInput<NX>& in) override;
 
  private:
-  MpcModel model_;
+  BasicMpcModel<NX> model_;
 };
+using LqrController = BasicLqrController<kStates>;
 
 /// The controller controller.type names; `solver` is the QP backend of the controllers that
 /// solve QPs (the lqr controller ignores it).
-std::unique_ptr<Controller> make_controller(ControllerKind kind, const MpcModel& model,
-                                            std::unique_ptr<solvers::QpSolver> solver,
-                                            const solvers::SolverSettings& settings);
+template <int NX>
+std::unique_ptr<BasicController<NX>> make_controller(ControllerKind kind, const BasicMpcModel<NX>& model,
+                                                     std::type_identity_t<std::unique_ptr<solvers::BasicQpSolver<NX>>> solver,
+                                                     const solvers::SolverSettings& settings);
 
 }  // namespace quadmpc::mpc

@@ -22,6 +22,18 @@ struct EnumNames<ControllerKind> {
       {{"mpc", ControllerKind::kMpc}, {"lqr", ControllerKind::kLqr}}};
 };
 
+/// The controller's linear model (controller.model, docs/model.md).
+enum class ControllerModel {
+  kPaper,  ///< 10 states, yaw dropped, zero yaw torque (the paper's)
+  kFull,   ///< 12 states with psi and r, yaw torque free, yaw regulated to goal.yaw
+};
+
+template <>
+struct EnumNames<ControllerModel> {
+  static constexpr std::array<std::pair<std::string_view, ControllerModel>, 2> kNames{
+      {{"paper", ControllerModel::kPaper}, {"full", ControllerModel::kFull}}};
+};
+
 /// The paper's weights, shaped so the x-y sweep is one key (controller.weights.position_xy).
 /// Q = diag(xy, xy, z, v, v, v, angle, angle, rate, rate), R = input * I4.
 struct Weights {
@@ -49,6 +61,7 @@ struct Weights {
 
 struct ControllerConfig {
   ControllerKind type = ControllerKind::kMpc;
+  ControllerModel model = ControllerModel::kPaper;
   double dt = 0.1;                                      ///< control period [s]
   Discretization discretization = Discretization::kZoh;  ///< zoh (default) or euler (paper)
   SolverKind solver = SolverKind::kRiccati;  ///< riccati (default) or ipopt (the reference)
@@ -73,6 +86,10 @@ struct ControllerConfig {
     a.choice("type", c.type,
              {.doc = "the controller: `mpc` (the two-stage MPC, the paper's) or `lqr` (u = u_r - K (x_hat - x_r) "
                      "about the selected target, clipped to the rotor bounds, no obstacle handling: a baseline)"});
+    a.choice("model", c.model,
+             {.doc = "the linear model: `paper` (10 states, yaw dropped, the yaw torque held at zero) or `full` "
+                     "(12 states with psi and r, the yaw torque free, the yaw regulated to goal.yaw; psi and r "
+                     "measured with noise.other_std; weights.angle and weights.angular_rate weigh psi and r)"});
     a.number("dt", c.dt, {.unit = "s", .check = Check::interval(0.0, 1.0, true), .doc = "control period"});
     a.choice("discretization", c.discretization,
              {.doc = "model discretization: exact zero-order hold, or the paper's forward Euler"});

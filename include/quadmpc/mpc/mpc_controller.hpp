@@ -10,38 +10,46 @@
 namespace quadmpc::mpc {
 
 /// The two-stage MPC.
-class MpcController final : public Controller {
+template <int NX>
+class BasicMpcController final : public BasicController<NX> {
  public:
-  MpcController(const MpcModel& model, SolverKind solver, const solvers::SolverSettings& settings);
-  MpcController(const MpcModel& model, std::unique_ptr<solvers::QpSolver> solver,
+  QUADMPC_MODEL_TYPES(NX);
+  using MpcModel = BasicMpcModel<NX>;
+  using ControlInput = BasicControlInput<NX>;
+  using OcpQp = ocp::BasicOcpQp<NX>;
+  using OcpSolution = ocp::BasicOcpSolution<NX>;
+  using QpSolver = solvers::BasicQpSolver<NX>;
+  BasicMpcController(const MpcModel& model, SolverKind solver, const solvers::SolverSettings& settings);
+  BasicMpcController(const MpcModel& model, std::unique_ptr<QpSolver> solver,
                 const solvers::SolverSettings& settings);
   /// One control step: build, solve, validate, fall back if needed.
   ControlOutput step(const ControlInput& in) override;
-  const ocp::OcpQp* last_qp() const override { return &qp_; }
-  const ocp::OcpSolution* last_qp_warm_start() const override { return last_warm_start(); }
+  const OcpQp* last_qp() const override { return &qp_; }
+  const OcpSolution* last_qp_warm_start() const override { return last_warm_start(); }
   /// The QP built at the last step (for recording and tests).
-  const ocp::OcpQp& last_problem() const { return qp_; }
-  const ocp::OcpSolution& last_solution() const { return solution_; }
+  const OcpQp& last_problem() const { return qp_; }
+  const OcpSolution& last_solution() const { return solution_; }
   /// The warm start passed to the last solve (null when it ran cold).
-  const ocp::OcpSolution* last_warm_start() const { return have_warm_ ? &warm_ : nullptr; }
+  const OcpSolution* last_warm_start() const { return have_warm_ ? &warm_ : nullptr; }
   /// Fills qp for in (public so tests can check the formulation).
-  void build(const ControlInput& in, ocp::OcpQp& qp) const;
+  void build(const ControlInput& in, OcpQp& qp) const;
   /// Replaces the backend (tests: fault injection).
-  void set_solver(std::unique_ptr<solvers::QpSolver> solver) { solver_ = std::move(solver); }
+  void set_solver(std::unique_ptr<QpSolver> solver) { solver_ = std::move(solver); }
 
  private:
-  bool usable(const ocp::OcpQp& qp, const ocp::OcpSolution& sol, const solvers::SolveResult& r) const;
-  void shift_into_warm_start(const ocp::OcpQp& qp);
+  bool usable(const OcpQp& qp, const OcpSolution& sol, const solvers::SolveResult& r) const;
+  void shift_into_warm_start(const OcpQp& qp);
 
   MpcModel model_;
-  std::unique_ptr<solvers::QpSolver> solver_;
+  std::unique_ptr<QpSolver> solver_;
   solvers::SolverSettings settings_;
-  ocp::OcpQp qp_;
-  ocp::OcpSolution solution_;
-  ocp::OcpSolution warm_;
+  OcpQp qp_;
+  OcpSolution solution_;
+  OcpSolution warm_;
   bool have_warm_ = false;
-  ocp::OcpSolution plan_;   ///< last successful solution
+  OcpSolution plan_;   ///< last successful solution
   int plan_age_ = -1;       ///< steps since plan_ was computed (-1: none)
 };
+using MpcController = BasicMpcController<kStates>;
 
 }  // namespace quadmpc::mpc

@@ -2,6 +2,7 @@
 // The estimator as a component chosen by name (observer.type): what the controller believes the
 // model state and the wind are, from the measurements (or, for the baseline, from the truth).
 #include <memory>
+#include <type_traits>
 
 #include "quadmpc/common/types.hpp"
 #include "quadmpc/observer/luenberger.hpp"
@@ -10,40 +11,54 @@
 namespace quadmpc::observer {
 
 /// What an estimator may read at one control step.
-struct EstimatorInput {
+template <int NX>
+struct BasicEstimatorInput {
+  QUADMPC_MODEL_TYPES(NX);
   StateVector y = StateVector::Zero();              ///< noisy measurement of the 10 model states
   InputVector u_prev = InputVector::Zero();         ///< input deviation applied over the last period [N]
   StateVector x_true = StateVector::Zero();         ///< the true model state (ground truth only)
   DisturbanceVector d_true = DisturbanceVector::Zero();  ///< the true wind [m/s^2] (ground truth only)
 };
+using EstimatorInput = BasicEstimatorInput<kStates>;
 
 /// An estimator of the model state and the wind. reset() takes the first step's input, update()
 /// every later one's.
-class Estimator {
+template <int NX>
+class BasicEstimator {
  public:
-  virtual ~Estimator() = default;
+  QUADMPC_MODEL_TYPES(NX);
+  using EstimatorInput = BasicEstimatorInput<NX>;
+  virtual ~BasicEstimator() = default;
   virtual void reset(const EstimatorInput& in) = 0;
   virtual void update(const EstimatorInput& in) = 0;
   virtual StateVector state() const = 0;
   virtual DisturbanceVector disturbance() const = 0;
 };
+using Estimator = BasicEstimator<kStates>;
 
 /// The Luenberger observer of state and wind on the augmented model (the paper's).
-class LuenbergerEstimator final : public Estimator {
+template <int NX>
+class BasicLuenbergerEstimator final : public BasicEstimator<NX> {
  public:
-  LuenbergerEstimator(const AugmentedModel& model, const ObserverGainMatrix& L) : observer_(model, L) {}
+  QUADMPC_MODEL_TYPES(NX);
+  using EstimatorInput = BasicEstimatorInput<NX>;
+  BasicLuenbergerEstimator(const BasicAugmentedModel<NX>& model, const ObserverGainMatrix& L) : observer_(model, L) {}
   void reset(const EstimatorInput& in) override { observer_.reset(in.y); }
   void update(const EstimatorInput& in) override { observer_.update(in.u_prev, in.y); }
   StateVector state() const override { return observer_.state(); }
   DisturbanceVector disturbance() const override { return observer_.disturbance(); }
 
  private:
-  LuenbergerObserver observer_;
+  BasicLuenbergerObserver<NX> observer_;
 };
+using LuenbergerEstimator = BasicLuenbergerEstimator<kStates>;
 
 /// The true model state and the true wind: the baseline every estimator is compared with.
-class GroundTruthEstimator final : public Estimator {
+template <int NX>
+class BasicGroundTruthEstimator final : public BasicEstimator<NX> {
  public:
+  QUADMPC_MODEL_TYPES(NX);
+  using EstimatorInput = BasicEstimatorInput<NX>;
   void reset(const EstimatorInput& in) override { update(in); }
   void update(const EstimatorInput& in) override { x_ = in.x_true, d_ = in.d_true; }
   StateVector state() const override { return x_; }
@@ -53,9 +68,11 @@ class GroundTruthEstimator final : public Estimator {
   StateVector x_ = StateVector::Zero();
   DisturbanceVector d_ = DisturbanceVector::Zero();
 };
+using GroundTruthEstimator = BasicGroundTruthEstimator<kStates>;
 
 /// The estimator observer.type names; `L` is the designed observer gain (Luenberger only).
-std::unique_ptr<Estimator> make_estimator(const ObserverConfig& config, const AugmentedModel& model,
-                                          const ObserverGainMatrix& L);
+template <int NX>
+std::unique_ptr<BasicEstimator<NX>> make_estimator(const ObserverConfig& config, const BasicAugmentedModel<NX>& model,
+                                                   const std::type_identity_t<ObserverGainMatrixN<NX>>& L);
 
 }  // namespace quadmpc::observer

@@ -14,8 +14,10 @@
 
 namespace quadmpc::observer {
 
-using ProcessCovariance = Eigen::Matrix<double, kAugmented, kAugmented>;  ///< W, per control period
-using MeasurementCovariance = Eigen::Matrix<double, kStates, kStates>;   ///< V
+template <int NX> using ProcessCovarianceN = AugmentedMatrixN<NX>;     ///< W, per control period
+template <int NX> using MeasurementCovarianceN = StateMatrixN<NX>;     ///< V
+using ProcessCovariance = ProcessCovarianceN<kStates>;
+using MeasurementCovariance = MeasurementCovarianceN<kStates>;
 
 /// Measurement noise std used for a measured state whose configured noise is 0, so V stays
 /// positive definite [SI unit of each state].
@@ -23,19 +25,23 @@ inline constexpr double kMeasurementStdFloor = 1e-4;
 
 /// W = diag(state_std^2 (10 entries), wind_rate^2 dt (3 entries)): independent per-step noise
 /// on each model state and a random walk of the wind over one period dt [s].
-ProcessCovariance process_covariance(const KalmanConfig& k, double dt);
+template <int NX = kStates>
+ProcessCovarianceN<NX> process_covariance(const KalmanConfig& k, double dt);
 
 /// V = diag(position_std^2 (x, y, z), other_std^2 (the other 7)), each std at least
 /// kMeasurementStdFloor.
-MeasurementCovariance measurement_covariance(double position_std, double other_std);
+template <int NX = kStates>
+MeasurementCovarianceN<NX> measurement_covariance(double position_std, double other_std);
 
 /// The Kalman gain of the augmented model of m with covariances W, V (ObserverDesign::L is the
 /// predictor-form L; `achieved` holds eig(A_aug - L C_aug)). Failures are ok = false, never thrown.
-ObserverDesign design_kalman(const model::DiscreteModel& m, const ProcessCovariance& W,
-                             const MeasurementCovariance& V);
+template <int NX>
+BasicObserverDesign<NX> design_kalman(const model::BasicDiscreteModel<NX>& m, const ProcessCovarianceN<NX>& W,
+                                      const MeasurementCovarianceN<NX>& V);
 
 /// The error covariance of the filter in its current-estimate form (after the correction):
 /// P+ = P - P C' (C P C' + V)^-1 C P, from the design's predicted-error covariance P.
-ProcessCovariance corrected_covariance(const ProcessCovariance& P, const MeasurementCovariance& V);
+template <int NX>
+ProcessCovarianceN<NX> corrected_covariance(const ProcessCovarianceN<NX>& P, const MeasurementCovarianceN<NX>& V);
 
 }  // namespace quadmpc::observer

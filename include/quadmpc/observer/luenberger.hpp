@@ -18,15 +18,27 @@
 
 namespace quadmpc::observer {
 
-using AugmentedInputMatrix = Eigen::Matrix<double, kAugmented, kInputs>;
-using AugmentedOutputMatrix = Eigen::Matrix<double, kStates, kAugmented>;
-
-struct AugmentedModel {
-  AugmentedMatrix A;
-  AugmentedInputMatrix B;
-  AugmentedOutputMatrix C;
+template <int NX>
+struct BasicAugmentedModel {
+  AugmentedMatrixN<NX> A;
+  Eigen::Matrix<double, NX + kDisturbances, kInputs> B;
+  Eigen::Matrix<double, NX, NX + kDisturbances> C;
 };
-AugmentedModel augment(const model::DiscreteModel& m);
+using AugmentedModel = BasicAugmentedModel<kStates>;
+template <int NX>
+BasicAugmentedModel<NX> augment(const model::BasicDiscreteModel<NX>& m);
+
+/// The full model's observer has two more modes than the paper's 13 (observer.eigenvalues):
+/// psi and r get these eigenvalues, those of the paper's phi and phidot modes (0.3, 0.6).
+inline constexpr double kYawObserverEigenvalues[2] = {0.3, 0.6};
+/// The nx + 3 eigenvalues of the NX-state observer: the 13 configured ones, then (full model)
+/// kYawObserverEigenvalues.
+template <int NX>
+std::vector<std::complex<double>> observer_eigenvalues(const std::vector<std::complex<double>>& configured) {
+  std::vector<std::complex<double>> all = configured;
+  if constexpr (NX == kFullStates) all.insert(all.end(), std::begin(kYawObserverEigenvalues), std::end(kYawObserverEigenvalues));
+  return all;
+}
 
 /// Gain design by pole placement of A_aug - L C_aug at the requested eigenvalues.
 ///  - kPlace: SLICOT SB01BD on the dual system (a general multi-output placement; like the
@@ -39,8 +51,11 @@ AugmentedModel augment(const model::DiscreteModel& m);
 ///    velocities) does not reach it. The three blocks take the six eigenvalues of largest
 ///    modulus (complex pairs first; real values paired 1st-3rd, 2nd-4th, 5th-6th so repeated
 ///    values give x and y the same dynamics); the other seven, which must be real, go to
-///    x, y, z, phi, theta, phidot, thetadot in the order given.
-struct ObserverDesign {
+///    x, y, z, phi, theta, phidot, thetadot in the order given (the full model's psi and r
+///    take kYawObserverEigenvalues).
+template <int NX>
+struct BasicObserverDesign {
+  QUADMPC_MODEL_TYPES(NX);
   ObserverGainMatrix L = ObserverGainMatrix::Zero();
   std::vector<std::complex<double>> achieved;  ///< eigenvalues of A_aug - L C_aug
   double max_eigenvalue_error = 0.0;           ///< against the requested ones
@@ -50,13 +65,18 @@ struct ObserverDesign {
   bool ok = false;
   std::string error;
 };
-ObserverDesign design_observer(const model::DiscreteModel& m,
+using ObserverDesign = BasicObserverDesign<kStates>;
+template <int NX>
+BasicObserverDesign<NX> design_observer(const model::BasicDiscreteModel<NX>& m,
                                const std::vector<std::complex<double>>& eigenvalues,
                                ObserverDesignMethod method = ObserverDesignMethod::kPlace);
 
-class LuenbergerObserver {
+template <int NX>
+class BasicLuenbergerObserver {
  public:
-  LuenbergerObserver(const AugmentedModel& model, const ObserverGainMatrix& L);
+  QUADMPC_MODEL_TYPES(NX);
+  using AugmentedModel = BasicAugmentedModel<NX>;
+  BasicLuenbergerObserver(const AugmentedModel& model, const ObserverGainMatrix& L);
   /// Starts from the first measurement with a zero disturbance estimate.
   void reset(const StateVector& y0);
   /// Predicts with the input applied over the last period (deviation) and corrects with the
@@ -64,8 +84,8 @@ class LuenbergerObserver {
   void update(const InputVector& u_prev, const StateVector& y);
   /// The current-form gain L_f = A_aug^-1 L.
   const ObserverGainMatrix& filter_gain() const { return Lf_; }
-  StateVector state() const { return z_.head<kStates>(); }
-  DisturbanceVector disturbance() const { return z_.tail<kDisturbances>(); }
+  StateVector state() const { return z_.template head<kStates>(); }
+  DisturbanceVector disturbance() const { return z_.template tail<kDisturbances>(); }
   const AugmentedVector& augmented() const { return z_; }
 
  private:
@@ -73,5 +93,6 @@ class LuenbergerObserver {
   ObserverGainMatrix Lf_;
   AugmentedVector z_ = AugmentedVector::Zero();
 };
+using LuenbergerObserver = BasicLuenbergerObserver<kStates>;
 
 }  // namespace quadmpc::observer

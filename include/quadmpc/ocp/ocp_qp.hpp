@@ -15,6 +15,8 @@
 // A row i of the general constraints is soft when soft_k(i) > 0: its slack s_k(i) >= 0 is
 // penalised by the exact L1 weight w = soft_k(i). Bounds of +-infinity mean "no bound".
 // All storage is fixed-capacity (no heap allocation when the sizes change between steps).
+// The types are templates on the model's state count NX (Basic*<NX>); the plain names are the
+// paper model's (NX = 10).
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -31,14 +33,19 @@ inline constexpr int kMaxGeneral = 40;   ///< general rows per stage (obstacle h
 inline constexpr int kMaxEquality = 4;   ///< input equalities per stage
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
-using GeneralStateMatrix = Eigen::Matrix<double, Eigen::Dynamic, kStates, Eigen::RowMajor, kMaxGeneral, kStates>;
+template <int NX>
+using GeneralStateMatrixN = Eigen::Matrix<double, Eigen::Dynamic, NX, Eigen::RowMajor, kMaxGeneral, NX>;
+using GeneralStateMatrix = GeneralStateMatrixN<kStates>;
 using GeneralInputMatrix = Eigen::Matrix<double, Eigen::Dynamic, kInputs, Eigen::RowMajor, kMaxGeneral, kInputs>;
 using GeneralVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxGeneral, 1>;
 using EqualityMatrix = Eigen::Matrix<double, Eigen::Dynamic, kInputs, Eigen::RowMajor, kMaxEquality, kInputs>;
 using EqualityVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxEquality, 1>;
 
 /// One stage k of the QP. Stage N uses only the state parts (Q, q, x bounds, G, g, soft).
-struct Stage {
+template <int NX>
+struct BasicStage {
+  QUADMPC_MODEL_TYPES(NX);
+  using GeneralStateMatrix = GeneralStateMatrixN<NX>;
   StateMatrix A = StateMatrix::Identity();
   InputMatrix B = InputMatrix::Zero();
   StateVector b = StateVector::Zero();
@@ -69,17 +76,25 @@ struct Stage {
   }
   void resize_equality(int ne) { E.setZero(ne, kInputs); e.setZero(ne); }
 };
+using Stage = BasicStage<kStates>;
 
 /// (x_N - center)' P (x_N - center) <= level.
-struct TerminalSet {
+template <int NX>
+struct BasicTerminalSet {
+  QUADMPC_MODEL_TYPES(NX);
   bool active = false;
   StateMatrix P = StateMatrix::Identity();  ///< symmetric PD
   StateVector center = StateVector::Zero();
   double level = 0.0;
 };
+using TerminalSet = BasicTerminalSet<kStates>;
 
 /// The whole QP. stages has N + 1 entries (the last one is the terminal stage).
-struct OcpQp {
+template <int NX>
+struct BasicOcpQp {
+  QUADMPC_MODEL_TYPES(NX);
+  using Stage = BasicStage<NX>;
+  using TerminalSet = BasicTerminalSet<NX>;
   int horizon = 0;  ///< N
   StateVector x0 = StateVector::Zero();
   std::vector<Stage> stages;
@@ -88,6 +103,7 @@ struct OcpQp {
   /// Sizes the problem for horizon N (allocates only when N exceeds the previous capacity).
   void resize(int N) { horizon = N; if (static_cast<int>(stages.size()) < N + 1) stages.resize(N + 1); }
 };
+using OcpQp = BasicOcpQp<kStates>;
 
 /// Primal-dual solution. Multiplier convention (Lagrangian, all inequality multipliers >= 0):
 ///   L = f + sum_k pi_k'(A_k x_k + B_k u_k + b_k - x_{k+1}) + lam0'(x0 - x_0)
@@ -95,7 +111,9 @@ struct OcpQp {
 ///                   + mu_u_lb'(u_lb - u_k) + mu_g'(G x + D u - s - g) - mu_s's + nu'(E u - e) ]
 ///         + mu_terminal ((x_N - c)'P(x_N - c) - level)
 /// Multipliers of infinite bounds are zero. Hard general rows have s = 0 and mu_s free (unused).
-struct OcpSolution {
+template <int NX>
+struct BasicOcpSolution {
+  QUADMPC_MODEL_TYPES(NX);
   std::vector<StateVector> x;        ///< N + 1
   std::vector<InputVector> u;        ///< N
   std::vector<GeneralVector> s;      ///< N + 1 slacks of general rows
@@ -108,11 +126,13 @@ struct OcpSolution {
   double mu_terminal = 0.0;
 
   /// Sizes every vector for qp (general and equality rows included) and zeroes it.
-  void resize_like(const OcpQp& qp);
+  void resize_like(const BasicOcpQp<NX>& qp);
 };
+using OcpSolution = BasicOcpSolution<kStates>;
 
 /// Objective value of (x, u, s) for qp.
-double objective(const OcpQp& qp, const OcpSolution& sol);
+template <int NX>
+double objective(const BasicOcpQp<NX>& qp, const BasicOcpSolution<NX>& sol);
 
 /// Backend-independent KKT residuals (infinity norms), to verify any solver's answer.
 struct KktResiduals {
@@ -125,7 +145,8 @@ struct KktResiduals {
 
 /// The residuals of sol as a KKT point of qp. A NaN in any entry the check reads makes the
 /// residual it enters (and max()) NaN, so a NaN iterate never passes a tolerance.
-KktResiduals kkt_residuals(const OcpQp& qp, const OcpSolution& sol);
+template <int NX>
+KktResiduals kkt_residuals(const BasicOcpQp<NX>& qp, const BasicOcpSolution<NX>& sol);
 
 /// Parts of a stage a caller has already validated (bit flags of `checked` in validate).
 inline constexpr std::uint8_t kCheckedWeights = 1;   ///< Q and R: finite and symmetric
@@ -136,6 +157,7 @@ inline constexpr std::uint8_t kCheckedDynamics = 2;  ///< A, B and E: finite
 /// or one entry per stage): flags of the parts of stage k that are bitwise those of a problem
 /// that passed validate before, whose finiteness and symmetry checks are skipped (a solver
 /// that caches them compares them anyway; the size checks always run).
-std::string validate(const OcpQp& qp, std::span<const std::uint8_t> checked = {});
+template <int NX>
+std::string validate(const BasicOcpQp<NX>& qp, std::span<const std::uint8_t> checked = {});
 
 }  // namespace quadmpc::ocp

@@ -26,8 +26,8 @@ struct PlannerSettings {
   double switch_margin = 0.0;         ///< the goal must be this far inside the region [m]
   double terminal_level = 0.0;        ///< the configured c of e'Pe <= c
   double max_tilt = 0.0;              ///< tilt bound of the terminal set's rows [rad]
-  StateMatrix P = StateMatrix::Zero();  ///< DARE terminal weight
-  GainMatrix K = GainMatrix::Zero();    ///< LQR gain of the terminal set
+  Eigen::MatrixXd P;  ///< DARE terminal weight (nx x nx, either model)
+  Eigen::MatrixXd K;  ///< LQR gain of the terminal set (4 x nx)
   InputVector u_lb = InputVector::Zero(), u_ub = InputVector::Zero();  ///< input bounds [N]
 };
 
@@ -59,7 +59,7 @@ class ObstaclePlanner {
   const Plan& plan(const Eigen::Vector2d& p_hat_W);
   /// Stage 2 only: the terminal level about the target (x_r, u_r). No allocation once the
   /// frozen region is non-empty.
-  TerminalLevel terminal_level(const StateVector& x_r, const InputVector& u_r);
+  TerminalLevel terminal_level(const Eigen::Ref<const Eigen::VectorXd>& x_r, const InputVector& u_r);
 
  private:
   std::span<const Cylinder> obstacles_;

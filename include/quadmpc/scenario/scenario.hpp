@@ -33,6 +33,7 @@ struct Scenario {
   Vector3 start_position{0.0, 0.0, 1.0};  ///< [m]
   Vector3 goal_position{10.0, 0.0, 1.0};  ///< [m]
   double goal_tolerance = 0.05;           ///< [m] reached when |p - goal| below this
+  double goal_yaw = 0.0;                  ///< [rad] the yaw the full model regulates to
   std::vector<Cylinder> obstacles;
   WindConfig wind;                        ///< the disturbance model
   double noise_position_std = 0.0;        ///< [m] on x, y, z
@@ -61,6 +62,10 @@ struct Scenario {
                 {.unit = "m", .doc = "final goal", .note = "outside every inflated obstacle"});
       g.number("tolerance", s.goal_tolerance,
                {.unit = "m", .check = Check::positive(), .doc = "goal reached when the distance to it is below this"});
+      g.number("yaw", s.goal_yaw,
+               {.unit = "rad", .check = Check::interval(-3.141592653589793, 3.141592653589793, false),
+                .doc = "the yaw the MPC regulates to and linearizes at (controller.model: full)",
+                .note = "0 unless controller.model is full"});
     });
     a.list("obstacles", s.obstacles,
            {.unit = "m", .doc = "vertical cylinders, infinite in z",

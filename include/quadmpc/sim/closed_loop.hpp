@@ -6,6 +6,8 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <type_traits>
 #include <vector>
 
 #include "quadmpc/mpc/controller.hpp"
@@ -16,10 +18,18 @@
 namespace quadmpc::sim {
 
 /// Optional observer of each step (progress, recording QPs for tests and benchmarks).
-using StepCallback = std::function<void(const LogRow&, const mpc::Controller&)>;
+template <int NX>
+using BasicStepCallback = std::function<void(const LogRow&, const mpc::BasicController<NX>&)>;
+using StepCallback = BasicStepCallback<kStates>;
 
-/// Runs scenario s with its design. Never throws on a solver failure (handled by fallbacks).
-RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design,
-                          const StepCallback& on_step = {});
+/// Runs scenario s with its design (NX, from the design, is the scenario's controller.model).
+/// Never throws on a solver failure (handled by fallbacks). The log's state columns are the
+/// paper model's ten (the full model's psi and r estimates are not logged; the true psi is).
+template <int NX>
+RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& design,
+                          const std::type_identity_t<BasicStepCallback<NX>>& on_step = {});
+
+/// design_controller and run_closed_loop for the scenario's controller.model.
+RunResult run_scenario(const Scenario& s, const KeyLocations& where = {});
 
 }  // namespace quadmpc::sim

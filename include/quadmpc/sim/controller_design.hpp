@@ -18,17 +18,20 @@
 
 namespace quadmpc::sim {
 
-struct ControllerDesign {
+/// The design for the model with NX states (controller.model).
+template <int NX>
+struct BasicControllerDesign {
+  QUADMPC_MODEL_TYPES(NX);
   plant::QuadrotorParams params;
-  model::ContinuousModel continuous;
-  model::DiscreteModel discrete;
+  model::BasicContinuousModel<NX> continuous;
+  model::BasicDiscreteModel<NX> discrete;
   StateMatrix Q = StateMatrix::Identity();        ///< stage weight on the state error
   InputWeightMatrix R = InputWeightMatrix::Identity();  ///< stage weight on the input error
-  design::DareResult dare;                        ///< P, K (u = -K e), residual
-  int controllability_rank = 0;                   ///< of (A, B), 10 wanted
-  observer::ObserverDesign observer;              ///< L, achieved eigenvalues, Hautus rank
-  observer::ProcessCovariance process_covariance;          ///< W of the Kalman design (observer.kalman.*)
-  observer::MeasurementCovariance measurement_covariance;  ///< V of the Kalman design (noise.*, floored)
+  design::BasicDareResult<NX> dare;                        ///< P, K (u = -K e), residual
+  int controllability_rank = 0;                   ///< of (A, B), nx wanted
+  observer::BasicObserverDesign<NX> observer;     ///< L, achieved eigenvalues, Hautus rank
+  observer::ProcessCovarianceN<NX> process_covariance;          ///< W of the Kalman design (observer.kalman.*)
+  observer::MeasurementCovarianceN<NX> measurement_covariance;  ///< V of the Kalman design (noise.*, floored)
   StateVector x_lb, x_ub;                         ///< tilt bounds on phi, theta [rad]
   InputVector u_lb, u_ub;                         ///< rotor force deviation bounds [N]
   double inflation = 0.0;                         ///< vehicle radius + margin [m]
@@ -36,9 +39,23 @@ struct ControllerDesign {
   design::TerminalLevel terminal_at_goal;
   double terminal_level = 0.0;                    ///< the configured c
 };
+using ControllerDesign = BasicControllerDesign<kStates>;
 
-/// Weights as matrices: Q = diag(xy, xy, z, v, v, v, angle, angle, rate, rate), R = input I4.
-StateMatrix state_weight(const Weights& w);
+/// The state count of controller.model.
+constexpr int model_states(ControllerModel m) { return m == ControllerModel::kFull ? kFullStates : kPaperStates; }
+
+/// f(std::integral_constant<int, NX>{}) for the scenario's controller.model: the one place that
+/// turns the key into the size the templates are instantiated for.
+template <class F>
+decltype(auto) visit_model(ControllerModel m, F&& f) {
+  if (m == ControllerModel::kFull) return f(std::integral_constant<int, kFullStates>{});
+  return f(std::integral_constant<int, kPaperStates>{});
+}
+
+/// Weights as matrices: Q = diag(xy, xy, z, v, v, v, angle, angle, rate, rate) (the full model
+/// adds angle and rate for psi and r), R = input I4.
+template <int NX = kStates>
+StateMatrixN<NX> state_weight(const Weights& w);
 InputWeightMatrix input_weight(const Weights& w);
 
 /// Halfplanes facing point p (no tilt) as terminal-set rows.
@@ -46,15 +63,19 @@ std::vector<design::PositionHalfplane> halfplanes_facing(const Scenario& s, doub
                                                          const Eigen::Vector2d& p);
 
 /// Computes the design. A design that cannot work with this scenario (DARE or placement failure,
-/// configured c above c_max) throws InputError at the position of the key responsible.
-ControllerDesign design_controller(const Scenario& s, const KeyLocations& where = {});
+/// configured c above c_max) throws InputError at the position of the key responsible. NX must
+/// be the scenario's model_states(controller.model) (std::invalid_argument otherwise).
+template <int NX = kStates>
+BasicControllerDesign<NX> design_controller(const Scenario& s, const KeyLocations& where = {});
 
 /// The MPC's data from a design and the scenario's controller settings (weights, bounds,
 /// horizons, soft penalty): what MpcController is built from.
-mpc::MpcModel mpc_model(const ControllerDesign& d, const ControllerConfig& cfg);
+template <int NX>
+mpc::BasicMpcModel<NX> mpc_model(const BasicControllerDesign<NX>& d, const ControllerConfig& cfg);
 
 /// The obstacle planner's settings from the scenario's controller keys and the design (inflation,
 /// DARE P and K, input bounds).
-planner::PlannerSettings planner_settings(const Scenario& s, const ControllerDesign& d);
+template <int NX>
+planner::PlannerSettings planner_settings(const Scenario& s, const BasicControllerDesign<NX>& d);
 
 }  // namespace quadmpc::sim

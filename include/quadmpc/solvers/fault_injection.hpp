@@ -10,18 +10,22 @@
 
 namespace quadmpc::solvers {
 
-class FaultInjectingSolver : public QpSolver {
+template <int NX>
+class BasicFaultInjectingSolver : public BasicQpSolver<NX> {
  public:
-  FaultInjectingSolver(std::unique_ptr<QpSolver> inner, const FaultInjectionConfig& config, std::uint64_t seed);
+  BasicFaultInjectingSolver(std::unique_ptr<BasicQpSolver<NX>> inner, const FaultInjectionConfig& config,
+                            std::uint64_t seed);
   std::string_view name() const override { return "fault_injection"; }
-  SolveResult solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start, ocp::OcpSolution& solution) override;
+  SolveResult solve(const ocp::BasicOcpQp<NX>& qp, const ocp::BasicOcpSolution<NX>* warm_start,
+                    ocp::BasicOcpSolution<NX>& solution) override;
   int injected() const { return injected_; }  ///< faults injected so far
 
  private:
-  std::unique_ptr<QpSolver> inner_;
+  std::unique_ptr<BasicQpSolver<NX>> inner_;
   FaultInjectionConfig config_;
   Random rng_;
   int injected_ = 0;
 };
+using FaultInjectingSolver = BasicFaultInjectingSolver<kStates>;
 
 }  // namespace quadmpc::solvers

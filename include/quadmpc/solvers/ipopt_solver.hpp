@@ -21,7 +21,8 @@ struct IpoptOptions {
 /// used by two threads at once. Separate objects in separate threads are safe but do not run
 /// in parallel: Debian's sequential MUMPS is not thread-safe (concurrent factorisations crash
 /// the process), so every solve holds one process-wide lock. Parallel sweeps: use processes.
-std::unique_ptr<QpSolver> make_ipopt_solver(const SolverSettings& settings,
-                                            const IpoptOptions& options = {});
+template <int NX = kStates>
+std::unique_ptr<BasicQpSolver<NX>> make_ipopt_solver(const SolverSettings& settings,
+                                                     const IpoptOptions& options = {});
 
 }  // namespace quadmpc::solvers

@@ -46,17 +46,21 @@ struct SolveResult {
   bool ok() const { return error == SolveError::kNone && status == SolveStatus::kSolved; }
 };
 
-class QpSolver {
+/// A QP backend for the model with NX states.
+template <int NX>
+class BasicQpSolver {
  public:
-  virtual ~QpSolver() = default;
+  virtual ~BasicQpSolver() = default;
   virtual std::string_view name() const = 0;
   /// Solves qp. warm_start (may be null) is a primal-dual guess of the same sizes; solution is
   /// resized and filled (primal and dual) whatever the status.
-  virtual SolveResult solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start,
-                            ocp::OcpSolution& solution) = 0;
+  virtual SolveResult solve(const ocp::BasicOcpQp<NX>& qp, const ocp::BasicOcpSolution<NX>* warm_start,
+                            ocp::BasicOcpSolution<NX>& solution) = 0;
 };
+using QpSolver = BasicQpSolver<kStates>;
 
 /// Registry: the backend for controller.solver.
-std::unique_ptr<QpSolver> make_solver(SolverKind kind, const SolverSettings& settings);
+template <int NX = kStates>
+std::unique_ptr<BasicQpSolver<NX>> make_solver(SolverKind kind, const SolverSettings& settings);
 
 }  // namespace quadmpc::solvers

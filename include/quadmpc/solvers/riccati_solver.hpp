@@ -50,7 +50,12 @@ struct RiccatiOptions {
   double divergence_threshold = 1e8;
 };
 
-/// The riccati backend (see the file comment).
+/// The riccati backend (see the file comment) for the model with NX states (the method is
+/// compiled once per model size, src/solvers/riccati/settings.hpp).
+template <int NX>
+std::unique_ptr<BasicQpSolver<NX>> make_riccati_solver(const SolverSettings& settings,
+                                                       const RiccatiOptions& options);
+/// The paper model's.
 std::unique_ptr<QpSolver> make_riccati_solver(const SolverSettings& settings);
 std::unique_ptr<QpSolver> make_riccati_solver(const SolverSettings& settings,
                                               const RiccatiOptions& options);

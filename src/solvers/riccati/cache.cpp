@@ -71,7 +71,7 @@ void SparseStateMatrix::assign(const StateMatrix& A) {
   start[kStates] = p;
 }
 
-void RiccatiIpm::compare_cached(const ocp::OcpQp& qp) {
+void RiccatiIpm::compare_cached(const OcpQp& qp) {
   checked_.clear();
   if (qp.horizon < 1 || static_cast<int>(qp.stages.size()) < qp.horizon + 1) return;
   const int N = qp.horizon;
@@ -81,7 +81,7 @@ void RiccatiIpm::compare_cached(const ocp::OcpQp& qp) {
            std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
   };
   for (int k = 0; k <= N && k < static_cast<int>(stages_.size()); ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     const StageWork& S = stages_[k];
     std::uint8_t c = 0;
     if (S.weights_valid && same(st.Q, S.Q_seen) && same(st.R, S.R_seen)) c |= ocp::kCheckedWeights;
@@ -93,7 +93,7 @@ void RiccatiIpm::compare_cached(const ocp::OcpQp& qp) {
   }
 }
 
-void RiccatiIpm::load_data(const ocp::OcpQp& qp) {
+void RiccatiIpm::load_data(const OcpQp& qp) {
   N_ = qp.horizon;
   if (static_cast<int>(stages_.size()) < N_ + 1) stages_.resize(N_ + 1);
   num_inequalities_ = 0;
@@ -101,7 +101,7 @@ void RiccatiIpm::load_data(const ocp::OcpQp& qp) {
   scale_dual_ = 1.0;
   scale_primal_ = std::max(1.0, inf_norm(qp.x0));
   for (int k = 0; k <= N_; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
     const bool has_input = k < N_;
     load_bounds(S.xl, st.x_lb, k >= 1);

@@ -24,7 +24,7 @@ void add_row_weights(const StageWork& S, StateMatrix& M) {
 
 }  // namespace
 
-bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
+bool RiccatiIpm::factorize(const OcpQp& qp) {
   // Square-root Riccati recursion (as in HPIPM): with P_{k+1} = U'U (U upper triangular, the
   // transpose of the Cholesky factor), stage k's Hessian over (w, x), w = T' u the input in the
   // basis T = [null(E) range(E')], is
@@ -53,7 +53,7 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
   // Everything of a stage's Hessian that does not depend on the cost-to-go, for every stage
   // first: the recursion below then carries only the work that has to wait for P_{k+1}.
   for (int k = 0; k < N_; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
     const int ng = static_cast<int>(S.t.size());
     const bool eq = S.nz < kInputs;
@@ -100,7 +100,7 @@ bool RiccatiIpm::factorize(const ocp::OcpQp& qp) {
 
   // Terminal stage: P_N = Q_N + barrier terms (+ 2 lam_T P + (lam_T / t_T) grad grad').
   {
-    const ocp::Stage& st = qp.stages[N_];
+    const Stage& st = qp.stages[N_];
     StageWork& SN = stages_[N_];
     StateMatrix PN = st.Q;
     PN.diagonal() += set_bound_weight(SN.xl) + set_bound_weight(SN.xu);

@@ -20,8 +20,8 @@
 
 namespace quadmpc::solvers::QUADMPC_RICCATI_NS {
 
-SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start,
-                              ocp::OcpSolution& solution) {
+SolveResult RiccatiIpm::solve(const OcpQp& qp, const OcpSolution* warm_start,
+                              OcpSolution& solution) {
   const auto t_start = std::chrono::steady_clock::now();
   SolveResult result;
   // The best iterate so far is written to `solution` only when the loop is about to leave it
@@ -76,7 +76,7 @@ SolveResult RiccatiIpm::solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm
   initialize(qp, use_warm ? warm_start : nullptr, /*allow_lqr=*/true);
   // A hard row at k = 0 without input terms only tests the fixed x0.
   {
-    const ocp::Stage& st = qp.stages[0];
+    const Stage& st = qp.stages[0];
     for (int i = 0; i < st.num_general(); ++i) {
       if (st.soft(i) > 0.0 || !st.D.row(i).isZero()) continue;
       if (st.G.row(i).dot(qp.x0) - st.g(i) > settings_.tolerance * scale_primal_) {

@@ -17,8 +17,8 @@ class RiccatiIpm {
       : settings_(settings), options_(options) {}
 
   /// One solve (see riccati_solver.hpp); the workspace is kept for the next call.
-  SolveResult solve(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start,
-                    ocp::OcpSolution& solution);
+  SolveResult solve(const OcpQp& qp, const OcpSolution* warm_start,
+                    OcpSolution& solution);
 
   /// The inequalities after a step, without taking it (preview_step).
   struct StepPreview {
@@ -41,27 +41,27 @@ class RiccatiIpm {
                                    Eigen::Matrix<double, n, 1>& grad, Norms& norms,
                                    double& comp_sum, double& lam_sum);
 
-  bool warm_start_matches(const ocp::OcpQp& qp, const ocp::OcpSolution& ws) const;
+  bool warm_start_matches(const OcpQp& qp, const OcpSolution& ws) const;
   /// checked_[k]: ocp::kChecked* flags of the parts of stage k that are bitwise the cached
   /// ones (Q_seen, R_seen; A_seen, B_seen, E_seen), which passed validate in an earlier solve.
-  void compare_cached(const ocp::OcpQp& qp);
-  void load_data(const ocp::OcpQp& qp);  // after validate passed (checked_ set)
+  void compare_cached(const OcpQp& qp);
+  void load_data(const OcpQp& qp);  // after validate passed (checked_ set)
   /// allow_lqr: a cold start may use the unconstrained LQ optimum (needs a factorisation).
-  void initialize(const ocp::OcpQp& qp, const ocp::OcpSolution* warm_start, bool allow_lqr);
-  Norms compute_residuals(const ocp::OcpQp& qp);
-  double hard_violation(const ocp::OcpQp& qp) const;  // of the current primal, l1
-  bool factorize(const ocp::OcpQp& qp);  // false: R + B'PB or E H^-1 E' not positive definite
+  void initialize(const OcpQp& qp, const OcpSolution* warm_start, bool allow_lqr);
+  Norms compute_residuals(const OcpQp& qp);
+  double hard_violation(const OcpQp& qp) const;  // of the current primal, l1
+  bool factorize(const OcpQp& qp);  // false: R + B'PB or E H^-1 E' not positive definite
   /// Newton direction for the centring target sigma_mu, with up to refinement_passes
   /// passes of iterative refinement on the condensed system.
-  void solve_newton(const ocp::OcpQp& qp, double sigma_mu, int refinement_passes);
-  void build_rhs(const ocp::OcpQp& qp, double sigma_mu);
+  void solve_newton(const OcpQp& qp, double sigma_mu, int refinement_passes);
+  void build_rhs(const OcpQp& qp, double sigma_mu);
   /// rhs_* -> dx, du, pi_lin (and nu_lin when with_nu).
-  void riccati_solve(const ocp::OcpQp& qp, bool with_nu);
-  void compute_nu(const ocp::OcpQp& qp);
-  void refine(const ocp::OcpQp& qp, int refinement_passes);
-  double condensed_residual(const ocp::OcpQp& qp);  // rhs_* += K z (in place), its norm
-  void apply_hessian(const ocp::OcpQp& qp, int k, StateVector& hx, InputVector& hu) const;
-  void recover_inequalities(const ocp::OcpQp& qp);
+  void riccati_solve(const OcpQp& qp, bool with_nu);
+  void compute_nu(const OcpQp& qp);
+  void refine(const OcpQp& qp, int refinement_passes);
+  double condensed_residual(const OcpQp& qp);  // rhs_* += K z (in place), its norm
+  void apply_hessian(const OcpQp& qp, int k, StateVector& hx, InputVector& hu) const;
+  void recover_inequalities(const OcpQp& qp);
   /// Largest alpha <= cap keeping one stage's slacks and multipliers nonnegative.
   static double stage_max_step(const StageWork& S, double cap);
   /// The inequalities after a step alpha, without taking it (one pass): the mean and the
@@ -71,7 +71,7 @@ class RiccatiIpm {
   void store_corrector_terms();
   /// pi_nu_max (may be null): raised to the largest |pi|, |nu| after the step.
   void take_step(double alpha, double* pi_nu_max = nullptr);
-  void write_solution(const ocp::OcpQp& qp, ocp::OcpSolution& solution) const;
+  void write_solution(const OcpQp& qp, OcpSolution& solution) const;
 
   SolverSettings settings_;
   RiccatiOptions options_;

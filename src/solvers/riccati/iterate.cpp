@@ -7,7 +7,7 @@
 
 namespace quadmpc::solvers::QUADMPC_RICCATI_NS {
 
-void RiccatiIpm::initialize(const ocp::OcpQp& qp, const ocp::OcpSolution* ws, bool allow_lqr) {
+void RiccatiIpm::initialize(const OcpQp& qp, const OcpSolution* ws, bool allow_lqr) {
   const bool warm = ws != nullptr;
   const double floor = warm ? options_.warm_slack : options_.initial_slack;
   const double mu0 = warm ? options_.warm_mu : options_.initial_mu;
@@ -17,7 +17,7 @@ void RiccatiIpm::initialize(const ocp::OcpQp& qp, const ocp::OcpSolution* ws, bo
   // multiplier at zero), falling back to a rollout of the smallest admissible inputs.
   stages_[0].x = qp.x0;
   for (int k = 0; k < N_; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
     if (warm) {
       S.u = ws->u[k];
@@ -69,7 +69,7 @@ void RiccatiIpm::initialize(const ocp::OcpQp& qp, const ocp::OcpSolution* ws, bo
   }
 
   for (int k = 0; k <= N_; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
     init_bounds(S.xl, S.x, -1.0, floor, mu0, duals ? &ws->mu_x_lb[k] : nullptr);
     init_bounds(S.xu, S.x, 1.0, floor, mu0, duals ? &ws->mu_x_ub[k] : nullptr);
@@ -160,7 +160,7 @@ void RiccatiIpm::take_step(double alpha, double* pi_nu_max) {
   terminal_.corr = 0.0;
 }
 
-void RiccatiIpm::write_solution(const ocp::OcpQp& qp, ocp::OcpSolution& sol) const {
+void RiccatiIpm::write_solution(const OcpQp& qp, OcpSolution& sol) const {
   // Every field is assigned below; resize_like only when the outer sizes differ.
   const auto n1 = static_cast<std::size_t>(N_ + 1), n0 = static_cast<std::size_t>(N_);
   if (sol.x.size() != n1 || sol.u.size() != n0 || sol.s.size() != n1 || sol.pi.size() != n0 ||
@@ -170,7 +170,7 @@ void RiccatiIpm::write_solution(const ocp::OcpQp& qp, ocp::OcpSolution& sol) con
     sol.resize_like(qp);
   }
   for (int k = 0; k <= N_; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     const StageWork& S = stages_[k];
     sol.x[k] = S.x;
     sol.s[k] = S.s.cwiseProduct(S.soft_mask);
@@ -199,7 +199,7 @@ void RiccatiIpm::write_solution(const ocp::OcpQp& qp, ocp::OcpSolution& sol) con
   sol.mu_terminal = terminal_.active ? terminal_.lam : 0.0;
 }
 
-bool RiccatiIpm::warm_start_matches(const ocp::OcpQp& qp, const ocp::OcpSolution& ws) const {
+bool RiccatiIpm::warm_start_matches(const OcpQp& qp, const OcpSolution& ws) const {
   const int N = qp.horizon;
   const auto n1 = static_cast<std::size_t>(N + 1), n0 = static_cast<std::size_t>(N);
   if (ws.x.size() != n1 || ws.u.size() != n0 || ws.s.size() != n1) return false;

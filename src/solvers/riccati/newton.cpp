@@ -8,7 +8,7 @@
 
 namespace quadmpc::solvers::QUADMPC_RICCATI_NS {
 
-void RiccatiIpm::build_rhs(const ocp::OcpQp& qp, double sigma_mu) {
+void RiccatiIpm::build_rhs(const OcpQp& qp, double sigma_mu) {
   // Right-hand sides of the condensed system: the stage gradients q_hat, r_hat (with the
   // barrier terms folded in) and the dynamics and equality residuals.
   for (int k = 0; k <= N_; ++k) {
@@ -47,9 +47,9 @@ void RiccatiIpm::build_rhs(const ocp::OcpQp& qp, double sigma_mu) {
   }
 }
 
-void RiccatiIpm::apply_hessian(const ocp::OcpQp& qp, int k, StateVector& hx,
+void RiccatiIpm::apply_hessian(const OcpQp& qp, int k, StateVector& hx,
                                InputVector& hu) const {
-  const ocp::Stage& st = qp.stages[k];
+  const Stage& st = qp.stages[k];
   const StageWork& S = stages_[k];
   if (S.q_diag) {
     hx = st.Q.diagonal().cwiseProduct(S.dx);
@@ -80,12 +80,12 @@ void RiccatiIpm::apply_hessian(const ocp::OcpQp& qp, int k, StateVector& hx,
   }
 }
 
-void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp, bool with_nu) {
+void RiccatiIpm::riccati_solve(const OcpQp& qp, bool with_nu) {
   // Backward vector pass with the square-root factors of factorize(). The inputs fixed by the
   // equality, du_p = Yb R^-T (-rhs_eq), enter as an offset of the dynamics and the gradients.
   stages_[N_].p = stages_[N_].rhs_x;
   for (int k = N_ - 1; k >= 0; --k) {
-    const ocp::Stage& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
     const StageWork& Sn = stages_[k + 1];
     const bool eq = S.nz < kInputs;
@@ -119,7 +119,7 @@ void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp, bool with_nu) {
   // Forward pass: dx_0 = 0 (x_0 = x0 always holds); pi_k = P_{k+1} dx_{k+1} + p_{k+1}.
   stages_[0].dx.setZero();
   for (int k = 0; k < N_; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
     StageWork& Sn = stages_[k + 1];
     const bool eq = S.nz < kInputs;
@@ -144,7 +144,7 @@ void RiccatiIpm::riccati_solve(const ocp::OcpQp& qp, bool with_nu) {
   if (with_nu) compute_nu(qp);
 }
 
-void RiccatiIpm::compute_nu(const ocp::OcpQp& qp) {
+void RiccatiIpm::compute_nu(const OcpQp& qp) {
   // nu from the stage's u-stationarity (least squares on range(E')).
   for (int k = 0; k < N_; ++k) {
     StageWork& S = stages_[k];
@@ -163,11 +163,11 @@ void RiccatiIpm::compute_nu(const ocp::OcpQp& qp) {
   }
 }
 
-double RiccatiIpm::condensed_residual(const ocp::OcpQp& qp) {
+double RiccatiIpm::condensed_residual(const OcpQp& qp) {
   // In place: rhs := rhs + K z for the current solution z = (dx, du, pi_lin, nu_lin).
   double res = 0.0;
   for (int k = 0; k <= N_; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
     StateVector hx;
     InputVector hu;
@@ -194,11 +194,11 @@ double RiccatiIpm::condensed_residual(const ocp::OcpQp& qp) {
   return res;
 }
 
-void RiccatiIpm::recover_inequalities(const ocp::OcpQp& qp) {
+void RiccatiIpm::recover_inequalities(const OcpQp& qp) {
   // The largest step to the boundary is taken stage by stage while the directions are at hand.
   double alpha = 1e300;
   for (int k = 0; k <= N_; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
     bound_recover(S.xl, S.dx, -1.0);
     bound_recover(S.xu, S.dx, 1.0);
@@ -240,7 +240,7 @@ void RiccatiIpm::recover_inequalities(const ocp::OcpQp& qp) {
   max_step_ = alpha;
 }
 
-void RiccatiIpm::solve_newton(const ocp::OcpQp& qp, double sigma_mu, int refinement_passes) {
+void RiccatiIpm::solve_newton(const OcpQp& qp, double sigma_mu, int refinement_passes) {
   build_rhs(qp, sigma_mu);
   // The predictor (no refinement) only needs the primal direction and the inequality
   // multipliers for its step length: nu_lin is left out there.
@@ -250,7 +250,7 @@ void RiccatiIpm::solve_newton(const ocp::OcpQp& qp, double sigma_mu, int refinem
   recover_inequalities(qp);
 }
 
-void RiccatiIpm::refine(const ocp::OcpQp& qp, int refinement_passes) {
+void RiccatiIpm::refine(const OcpQp& qp, int refinement_passes) {
   // Iterative refinement on the condensed system (the Riccati solve is linear in its
   // right-hand side): near convergence lam / t reaches 1e10 and one pass leaves residuals of
   // eps * cond; each pass solves K dz = -residual with the same factors and adds dz.

@@ -7,11 +7,11 @@
 
 namespace quadmpc::solvers::QUADMPC_RICCATI_NS {
 
-double RiccatiIpm::hard_violation(const ocp::OcpQp& qp) const {
+double RiccatiIpm::hard_violation(const OcpQp& qp) const {
   double v = 0.0;
   const auto positive = [](const auto& e) { return e.cwiseMax(0.0).sum(); };
   for (int k = 0; k <= N_; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     const StageWork& S = stages_[k];
     v += positive(S.xu.mask.cwiseProduct(S.x - S.xu.bound)) +
          positive(S.xl.mask.cwiseProduct(S.xl.bound - S.x));
@@ -49,11 +49,11 @@ void RiccatiIpm::bound_pair_residuals(BoundBlock<n>& lo, BoundBlock<n>& hi,
   norms.lam_max = std::max({norms.lam_max, lo.lam.maxCoeff(), hi.lam.maxCoeff()});
 }
 
-RiccatiIpm::Norms RiccatiIpm::compute_residuals(const ocp::OcpQp& qp) {
+RiccatiIpm::Norms RiccatiIpm::compute_residuals(const OcpQp& qp) {
   Norms n;
   double comp_sum = 0.0, lam_sum = 0.0;
   for (int k = 0; k <= N_; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     StageWork& S = stages_[k];
     const bool has_input = k < N_;
     if (S.q_diag) {

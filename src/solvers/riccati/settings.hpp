@@ -12,11 +12,31 @@
 #include "quadmpc/solvers/qp_solver.hpp"
 #include "quadmpc/solvers/riccati_solver.hpp"
 
+//
+// The method is compiled once per model size: QUADMPC_RICCATI_NX (10, the paper model, by
+// default) fixes the state dimension of every block, so the kernels keep their fixed sizes;
+// CMakeLists.txt builds the full model's copy (12, namespace riccati_full).
 #ifndef QUADMPC_RICCATI_NS
 #define QUADMPC_RICCATI_NS riccati_internal
 #endif
+#ifndef QUADMPC_RICCATI_NX
+#define QUADMPC_RICCATI_NX 10
+#endif
 
 namespace quadmpc::solvers::QUADMPC_RICCATI_NS {
+
+/// This compilation's model size and its types (they shadow the paper aliases of types.hpp).
+inline constexpr int kNx = QUADMPC_RICCATI_NX;
+static_assert(kNx == kPaperStates || kNx == kFullStates);
+inline constexpr int kStates = kNx;
+using StateVector = ModelTypes<kNx>::StateVector;
+using StateMatrix = ModelTypes<kNx>::StateMatrix;
+using InputMatrix = ModelTypes<kNx>::InputMatrix;
+using OcpQp = ocp::BasicOcpQp<kNx>;
+using OcpSolution = ocp::BasicOcpSolution<kNx>;
+using Stage = ocp::BasicStage<kNx>;
+using TerminalSet = ocp::BasicTerminalSet<kNx>;
+using GeneralStateMatrix = ocp::GeneralStateMatrixN<kNx>;
 
 using InputSquare = Eigen::Matrix<double, kInputs, kInputs>;
 using CrossMatrix = Eigen::Matrix<double, kInputs, kStates>;  ///< u-x blocks

@@ -119,7 +119,7 @@ struct TerminalWork {
 
 /// out = G x + D u (u may be null: no input terms) over the nonzero columns of G and D (their
 /// contiguous copies Gc, Dc).
-inline void rows_mul(const ocp::Stage& st, const StageCache& S, const StateVector& x,
+inline void rows_mul(const Stage& st, const StageCache& S, const StateVector& x,
                      const InputVector* u, ocp::GeneralVector& out) {
   out.setZero(st.num_general());
   for (int a = 0; a < S.n_g_cols; ++a) out += x(S.g_cols[a]) * S.Gc.col(a);
