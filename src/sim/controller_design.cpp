@@ -16,7 +16,7 @@ StateMatrixN<NX> state_weight(const Weights& w) {
   StateVectorN<NX> d;
   if constexpr (NX == kFullStates) {
     d << w.position_xy, w.position_xy, w.position_z, w.velocity, w.velocity, w.velocity, w.angle,
-        w.angle, w.angular_rate, w.angular_rate, w.angle, w.angular_rate;
+        w.angle, w.angular_rate, w.angular_rate, w.yaw, w.yaw_rate;
   } else {
     d << w.position_xy, w.position_xy, w.position_z, w.velocity, w.velocity, w.velocity, w.angle,
         w.angle, w.angular_rate, w.angular_rate;

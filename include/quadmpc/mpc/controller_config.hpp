@@ -42,6 +42,8 @@ struct Weights {
   double velocity = 1.0;      ///< [s^2/m^2]
   double angle = 1.0;         ///< [1/rad^2] roll, pitch
   double angular_rate = 1.0;  ///< [s^2/rad^2] roll, pitch rates
+  double yaw = 1000.0;        ///< [1/rad^2] psi (controller.model: full)
+  double yaw_rate = 1.0;      ///< [s^2/rad^2] r (controller.model: full)
   double input = 0.02;        ///< [1/N^2] rotor force deviation
 
   /// The controller.weights.* keys (common/fields.hpp).
@@ -54,6 +56,9 @@ struct Weights {
     a.number("angle", w.angle, {.unit = "1/rad^2", .check = Check::non_negative(), .doc = "Q weight on roll, pitch"});
     a.number("angular_rate", w.angular_rate,
              {.unit = "s^2/rad^2", .check = Check::non_negative(), .doc = "Q weight on roll and pitch rates"});
+    a.number("yaw", w.yaw, {.unit = "1/rad^2", .check = Check::non_negative(), .doc = "Q weight on psi (controller.model: full)"});
+    a.number("yaw_rate", w.yaw_rate,
+             {.unit = "s^2/rad^2", .check = Check::non_negative(), .doc = "Q weight on r (controller.model: full)"});
     a.number("input", w.input,
              {.unit = "1/N^2", .check = Check::positive(), .doc = "R = input * I4, on the rotor force deviation"});
   }
@@ -89,7 +94,7 @@ struct ControllerConfig {
     a.choice("model", c.model,
              {.doc = "the linear model: `paper` (10 states, yaw dropped, the yaw torque held at zero) or `full` "
                      "(12 states with psi and r, the yaw torque free, the yaw regulated to goal.yaw; psi and r "
-                     "measured with noise.other_std; weights.angle and weights.angular_rate weigh psi and r)"});
+                     "measured with noise.other_std; weights.yaw and weights.yaw_rate weigh psi and r)"});
     a.number("dt", c.dt, {.unit = "s", .check = Check::interval(0.0, 1.0, true), .doc = "control period"});
     a.choice("discretization", c.discretization,
              {.doc = "model discretization: exact zero-order hold, or the paper's forward Euler"});
