@@ -1,9 +1,10 @@
 # The paper's forest under a constant wind and the paper's sensor noise (standard deviation
-# 0.05 m on positions, 0.001 on the other measured states), estimated by the steady-state Kalman
-# filter of the augmented model (observer.design: kalman; docs/model.md, "Observer"): its gain
-# comes from the filter Riccati equation with V from noise.* and W from observer.kalman.*.
-# Over the last 5 s of hover (seeds 1..10): wind estimate error RMS about 0.015 m/s^2 and
-# hover position error RMS about 8 mm (median), against 0.14 m/s^2 and 78 mm with `place`.
+# 0.05 m on positions, 0.001 on the other measured states), estimated by the Kalman filter of the
+# augmented model (observer.design: kalman; docs/model.md, "Observer") with its gain computed at
+# every step from the first measurement on (gain: time_varying), V from noise.* and W from
+# observer.kalman.*. Over the last 5 s of hover (seeds 1..10): wind estimate error RMS about
+# 0.015 m/s^2 and hover position error RMS about 6.5 mm (median), against 0.14 m/s^2 and 78 mm
+# with `place`; the position is then limited by how many 0.05 m measurements the filter has averaged.
 name: kalman_wind_noise
 seed: 7
 wind:
@@ -11,7 +12,9 @@ wind:
 observer:
   design: kalman
   kalman:
-    state_std: 1.0e-3              # per control period, SI unit of each state
+    gain: time_varying
+    position_std: 1.0e-4           # [m] per control period
+    state_std: 1.0e-3              # per control period, SI unit of each other state
     wind_rate: 0.05                # [m/s^2/sqrt(s)]
 controller:
   tilt_compensation: true

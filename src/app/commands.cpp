@@ -119,9 +119,10 @@ std::string analysis_text(const Scenario& s, const sim::ControllerDesign& d) {
   }
   o << "\n  largest eigenvalue error: " << d.observer.max_eigenvalue_error << "\n";
   if (s.observer.design == ObserverDesignMethod::kKalman)
-    o << "  Kalman design: W = diag(" << d.process_covariance(0, 0) << " x 10, " << d.process_covariance(12, 12)
-      << " x 3) per period, V = diag(" << d.measurement_covariance(0, 0) << " x 3, " << d.measurement_covariance(3, 3)
-      << " x 7)\n";
+    o << "  Kalman design (" << enum_name(s.observer.kalman.gain) << " gain): W = diag("
+      << d.process_covariance(0, 0) << " x 3, " << d.process_covariance(3, 3) << " x 7, "
+      << d.process_covariance(12, 12) << " x 3) per period, V = diag(" << d.measurement_covariance(0, 0) << " x 3, "
+      << d.measurement_covariance(3, 3) << " x 7)\n";
   o << "  terminal set e'Pe <= c: c = " << d.terminal_level << ", c_max = " << d.terminal_at_goal.c_max
     << " (binding: " << d.terminal_at_goal.binding << ", at the final goal)\n";
   return o.str();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include "quadmpc/design/rank.hpp"
@@ -11,7 +12,8 @@ namespace quadmpc::observer {
 
 ProcessCovariance process_covariance(const KalmanConfig& k, double dt) {
   ProcessCovariance W = ProcessCovariance::Zero();
-  W.diagonal().head<kStates>().setConstant(k.state_std * k.state_std);
+  W.diagonal().head<3>().setConstant(k.position_std * k.position_std);
+  W.diagonal().segment<kStates - 3>(3).setConstant(k.state_std * k.state_std);
   W.diagonal().tail<kDisturbances>().setConstant(k.wind_rate * k.wind_rate * dt);
   return W;
 }
@@ -58,6 +60,31 @@ ProcessCovariance corrected_covariance(const ProcessCovariance& P, const Measure
   const Eigen::Matrix<double, kAugmented, kStates> M = P * C.transpose() * S.inverse();
   const ProcessCovariance Pc = P - M * C * P;
   return 0.5 * (Pc + Pc.transpose());
+}
+
+KalmanFilter::KalmanFilter(const AugmentedModel& model, const ProcessCovariance& W, const MeasurementCovariance& V,
+                           double initial_wind_std)
+    : model_(model), W_(W), V_(V), initial_wind_var_(initial_wind_std * initial_wind_std) {}
+
+void KalmanFilter::reset(const StateVector& y0) {
+  z_.head<kStates>() = y0;
+  z_.tail<kDisturbances>().setZero();
+  P_.setZero();
+  P_.topLeftCorner<kStates, kStates>() = V_;
+  P_.bottomRightCorner<kDisturbances, kDisturbances>().diagonal().setConstant(initial_wind_var_);
+  K_.setZero();
+}
+
+void KalmanFilter::update(const InputVector& u_prev, const StateVector& y) {
+  const AugmentedVector predicted = model_.A * z_ + model_.B * u_prev;
+  const ProcessCovariance P_pred = model_.A * P_ * model_.A.transpose() + W_;
+  const ObserverGainMatrix PCt = P_pred * model_.C.transpose();
+  const MeasurementCovariance S = model_.C * PCt + V_;
+  K_ = S.llt().solve(PCt.transpose()).transpose();
+  z_ = predicted + K_ * (y - model_.C * predicted);
+  const ProcessCovariance I_KC = ProcessCovariance::Identity() - K_ * model_.C;
+  P_ = I_KC * P_pred * I_KC.transpose() + K_ * V_ * K_.transpose();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
 }
 
 }  // namespace quadmpc::observer

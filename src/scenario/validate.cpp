@@ -267,6 +267,11 @@ void validate_located(const Scenario& s, const std::string& source, const Locati
     ++i;  // skip the conjugate
   }
 
+  if (s.observer.kalman.gain == KalmanGain::kTimeVarying && s.observer.design != ObserverDesignMethod::kKalman)
+    check.fail("observer.kalman.gain",
+               "time-varying gain without the Kalman design (expected observer.design: kalman, got observer.design: " +
+                   std::string(enum_name(s.observer.design)) + ")");
+
   check.outside_obstacles(s, "start.position", "start position", s.start_position);
   check.outside_obstacles(s, "goal.position", "goal position", s.goal_position);
 }

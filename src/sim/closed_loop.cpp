@@ -57,7 +57,8 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
   const std::unique_ptr<mpc::Controller> controller =
       mpc::make_controller(cfg.type, mpc_model(design, cfg), std::move(solver), settings);
   const std::unique_ptr<observer::Estimator> estimator =
-      observer::make_estimator(s.observer, observer::augment(design.discrete), design.observer.L);
+      observer::make_estimator(s.observer, {observer::augment(design.discrete), design.observer.L,
+                                            design.process_covariance, design.measurement_covariance});
   const std::unique_ptr<wind::WindModel> wind = wind::make_wind(s.wind, Random::derive(s.seed, kWindStream));
   planner::ObstaclePlanner planner(s.obstacles, s.goal_position, planner_settings(s, design),
                                    Random(Random::derive(s.seed, kTiltStream)));

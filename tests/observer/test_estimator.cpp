@@ -16,7 +16,7 @@ TEST(Estimator, LuenbergerEstimatorIsTheObserverItWraps) {
   const ObserverDesign design = design_observer(m, config.eigenvalues);
   ASSERT_TRUE(design.ok) << design.error;
   const AugmentedModel aug = augment(m);
-  const auto estimator = make_estimator(config, aug, design.L);
+  const auto estimator = make_estimator(config, EstimatorDesign{aug, design.L});
   LuenbergerObserver reference(aug, design.L);
   Random rng(3);
   EstimatorInput in;
@@ -34,7 +34,7 @@ TEST(Estimator, LuenbergerEstimatorIsTheObserverItWraps) {
 TEST(Estimator, GroundTruthReturnsTheTruthAndIgnoresTheMeasurement) {
   ObserverConfig config;
   config.type = EstimatorKind::kGroundTruth;
-  const auto estimator = make_estimator(config, AugmentedModel{}, ObserverGainMatrix::Zero());
+  const auto estimator = make_estimator(config, EstimatorDesign{});
   EstimatorInput in;
   in.y.setConstant(7.0);
   in.x_true = StateVector::LinSpaced(kStates, 0.0, 1.0);

@@ -24,11 +24,14 @@ struct PaperNoise {
 
 TEST(Kalman, CovariancesAreTheDocumentedDiagonals) {
   KalmanConfig k;
+  k.position_std = 3e-3;
   k.state_std = 2e-3;
   k.wind_rate = 0.3;
   const ProcessCovariance W = process_covariance(k, 0.1);
   EXPECT_TRUE(W.isDiagonal());
-  EXPECT_DOUBLE_EQ(W(0, 0), 4e-6);
+  EXPECT_DOUBLE_EQ(W(0, 0), 9e-6);
+  EXPECT_DOUBLE_EQ(W(2, 2), 9e-6);
+  EXPECT_DOUBLE_EQ(W(3, 3), 4e-6);
   EXPECT_DOUBLE_EQ(W(9, 9), 4e-6);
   EXPECT_DOUBLE_EQ(W(12, 12), 0.09 * 0.1);
   const MeasurementCovariance V = measurement_covariance(0.05, 0.0);
@@ -99,6 +102,73 @@ TEST(Kalman, ErrorCovarianceMatchesALongRolloutOfTheLinearModel) {
   // The figures the design promises on the paper's noise: a quiet and accurate estimate.
   EXPECT_LT(std::sqrt(expected(0, 0)), 0.01);   // position std [m]
   EXPECT_LT(std::sqrt(expected(12, 12)), 0.05);  // wind std [m/s^2]
+}
+
+TEST(Kalman, TimeVaryingGainConvergesToTheSteadyStateOne) {
+  const PaperNoise n;
+  const model::DiscreteModel m = hover_model();
+  const ObserverDesign d = design_kalman(m, n.W, n.V);
+  ASSERT_TRUE(d.ok) << d.error;
+  const AugmentedModel a = augment(m);
+  KalmanFilter filter(a, n.W, n.V, 1.0);
+  filter.reset(StateVector::Zero());
+  // P0 = blockdiag(V, 1 I3).
+  EXPECT_TRUE((filter.covariance().topLeftCorner<kStates, kStates>() == n.V));
+  EXPECT_TRUE((filter.covariance().bottomRightCorner<3, 3>() == Matrix3::Identity()));
+  // The gain and covariance do not depend on the data: zero measurements suffice.
+  for (int k = 0; k < 5000; ++k) filter.update(InputVector::Zero(), StateVector::Zero());
+  const ObserverGainMatrix Lf = a.A.inverse() * d.L;  // the current-estimate form of the steady gain
+  const ProcessCovariance P = corrected_covariance(d.error_covariance, n.V);
+  EXPECT_LT((filter.gain() - Lf).cwiseAbs().maxCoeff(), 1e-6 * Lf.cwiseAbs().maxCoeff());
+  EXPECT_LT((filter.covariance() - P).cwiseAbs().maxCoeff(), 1e-6 * P.cwiseAbs().maxCoeff());
+}
+
+TEST(Kalman, TimeVaryingFilterErrorHasItsCovarianceFromTheFirstStep) {
+  // Many short rollouts of the linear model from a start drawn from the filter's prior: the
+  // truth z0 ~ N(0, diag(1 x 10, sigma_d^2 x 3)), y0 = C z0 + v0, so the error of z_hat0 = [y0; 0]
+  // is N(0, P0); after 1 and after 15 steps the sample covariance of the error must match P_k.
+  const PaperNoise n;
+  const AugmentedModel a = augment(hover_model());
+  constexpr double kWindStd = 0.5;
+  const ProcessCovariance w_std = n.W.diagonal().cwiseSqrt().asDiagonal();
+  const MeasurementCovariance v_std = n.V.diagonal().cwiseSqrt().asDiagonal();
+  Random rng(77);
+  auto draw = [&rng](auto& v) {
+    for (int i = 0; i < v.size(); ++i) v(i) = rng.normal();
+  };
+  constexpr int kRuns = 4000;
+  constexpr std::array<int, 2> kChecked{1, 15};
+  std::array<ProcessCovariance, 2> sum{ProcessCovariance::Zero(), ProcessCovariance::Zero()};
+  std::array<ProcessCovariance, 2> predicted;
+  KalmanFilter filter(a, n.W, n.V, kWindStd);
+  AugmentedVector z, w;
+  StateVector v;
+  for (int run = 0; run < kRuns; ++run) {
+    draw(z);
+    z.tail<3>() *= kWindStd;
+    draw(v);
+    filter.reset(a.C * z + v_std * v);
+    for (int k = 1; k <= kChecked.back(); ++k) {
+      draw(w);
+      z = a.A * z + w_std * w;
+      draw(v);
+      filter.update(InputVector::Zero(), a.C * z + v_std * v);
+      for (std::size_t c = 0; c < kChecked.size(); ++c)
+        if (k == kChecked[c]) {
+          AugmentedVector e;
+          e << filter.state() - z.head<kStates>(), filter.disturbance() - z.tail<3>();
+          sum[c] += e * e.transpose();
+          predicted[c] = filter.covariance();
+        }
+    }
+  }
+  for (std::size_t c = 0; c < kChecked.size(); ++c)
+    for (int i = 0; i < kAugmented; ++i) {
+      const double sampled = sum[c](i, i) / kRuns, expected = predicted[c](i, i);
+      EXPECT_NEAR(sampled, expected, 0.1 * expected) << "step " << kChecked[c] << ", state " << i;
+    }
+  // The wind prior is forgotten within 15 steps: the wind error std is well below kWindStd.
+  EXPECT_LT(std::sqrt(predicted[1](12, 12)), 0.2 * kWindStd);
 }
 
 }  // namespace

@@ -167,6 +167,9 @@ const std::vector<BadInput> kBadInputs = {
    "observer:\n  eigenvalues: [-0.1, -0.1, -0.1, -0.03, -0.03, -0.03, 0.3, 0.3, 0.6, 0.6, -0.05, -0.05, [0.1, 0.1]]\n", {},
    "bad.yaml:2:90: observer.eigenvalues.12: complex eigenvalue without its conjugate (expected [0.1, -0.1] as the "
    "next entry, got the end of the list)"},
+  {"TimeVaryingGainWithoutKalman", "observer:\n  kalman:\n    gain: time_varying\n", {},
+   "bad.yaml:3:11: observer.kalman.gain: time-varying gain without the Kalman design (expected observer.design: "
+   "kalman, got observer.design: place)"},
   {"EigenvalueBadShape", "observer:\n  eigenvalues: [[0.1, 0.2, 0.3]]\n", {},
    "bad.yaml:2:17: observer.eigenvalues.0: wrong length (expected a number or a [re, im] list, got a list of 3)"},
   // Documents and syntax.

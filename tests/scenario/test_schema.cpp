@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -93,6 +94,80 @@ TEST(Schema, ObstacleItemsRequireBothKeysAndTheDefaultsAreTheStructDefaults) {
   EXPECT_EQ(p.at("controller").at("properties").at("solver").at("enum"), nlohmann::json::array({"ipopt", "riccati"}));
   EXPECT_NE(p.at("vehicle").at("properties").at("mass").at("description").get<std::string>().find("[kg]"),
             std::string::npos);
+}
+
+/// Out-of-range YAML values of a scalar schema entry (number, integer, enum, boolean): each bound
+/// it declares, just past the bound.
+std::vector<std::string> bad_values(const nlohmann::ordered_json& p) {
+  std::vector<std::string> out;
+  if (p.contains("enum")) return {"no_such_value"};
+  const std::string type = p.value("type", "");
+  if (type == "boolean") return {"3"};
+  if (type != "number" && type != "integer") return {};
+  const double step = type == "integer" ? 1.0 : 0.5;
+  auto text = [](double x) { return nlohmann::json(x).dump(); };
+  if (p.contains("exclusiveMinimum")) out.push_back(text(p.at("exclusiveMinimum").get<double>()));
+  if (p.contains("minimum")) out.push_back(text(p.at("minimum").get<double>() - step));
+  if (p.contains("exclusiveMaximum")) out.push_back(text(p.at("exclusiveMaximum").get<double>()));
+  if (p.contains("maximum") && p.at("maximum").get<double>() < 1e18)
+    out.push_back(text(p.at("maximum").get<double>() + step));
+  return out;
+}
+
+/// Every scalar key the schema bounds (and every element of a bounded fixed-length list), set
+/// to a value just past each bound in a file: one error at that key's line and column, naming the
+/// key, saying what was expected. Keys added later are covered without a new test.
+TEST(Schema, EveryBoundedKeyRejectsAValuePastEachBoundAtItsPosition) {
+  const auto schema = nlohmann::ordered_json::parse(scenario_json_schema());
+  int checked = 0;
+  std::function<void(const nlohmann::ordered_json&, const std::vector<std::string>&)> walk =
+      [&](const nlohmann::ordered_json& object, const std::vector<std::string>& path) {
+        for (const auto& [key, property] : object.at("properties").items()) {
+          std::vector<std::string> here = path;
+          here.push_back(key);
+          if (property.value("type", "") == "object") {
+            walk(property, here);
+            continue;
+          }
+          // The key's nested block: "a:\n  b:\n    key: " then the value on the last line.
+          std::string yaml, dotted;
+          for (std::size_t i = 0; i < here.size(); ++i) {
+            yaml += std::string(2 * i, ' ') + here[i] + ":" + (i + 1 < here.size() ? "\n" : " ");
+            dotted += (i ? "." : "") + here[i];
+          }
+          const int line = static_cast<int>(here.size());
+          const int column = static_cast<int>(2 * (here.size() - 1) + key.size() + 3);
+          auto expect_rejected = [&](const std::string& value, const std::string& key_path, int at_column) {
+            SCOPED_TRACE(dotted + ": " + value);
+            try {
+              load_scenario_string(yaml + value + "\n", "bad.yaml");
+              ADD_FAILURE() << "accepted";
+            } catch (const InputError& e) {
+              EXPECT_EQ(e.line(), line) << e.what();
+              EXPECT_EQ(e.column(), at_column) << e.what();
+              EXPECT_EQ(e.key_path(), key_path) << e.what();
+              EXPECT_NE(e.message().find("expected"), std::string::npos) << e.what();
+              ++checked;
+            }
+          };
+          for (const std::string& value : bad_values(property)) expect_rejected(value, dotted, column);
+          if (property.contains("prefixItems") && property.contains("default")) {
+            // A list of fixed length: each element past its bounds, the others at their default.
+            const auto& items = property.at("prefixItems");
+            for (std::size_t i = 0; i < items.size(); ++i)
+              for (const std::string& value : bad_values(items[i])) {
+                std::string list = "[", prefix;
+                for (std::size_t j = 0; j < items.size(); ++j) {
+                  if (j == i) prefix = list;
+                  list += (j == i ? value : property.at("default")[j].dump()) + (j + 1 < items.size() ? ", " : "]");
+                }
+                expect_rejected(list, dotted + "." + std::to_string(i), column + static_cast<int>(prefix.size()));
+              }
+          }
+        }
+      };
+  walk(schema, {});
+  EXPECT_GT(checked, 60);
 }
 
 }  // namespace

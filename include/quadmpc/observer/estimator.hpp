@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "quadmpc/common/types.hpp"
+#include "quadmpc/observer/kalman.hpp"
 #include "quadmpc/observer/luenberger.hpp"
 #include "quadmpc/observer/observer_config.hpp"
 
@@ -41,6 +42,21 @@ class LuenbergerEstimator final : public Estimator {
   LuenbergerObserver observer_;
 };
 
+/// The Kalman filter with its gain recomputed each step (observer.kalman.gain: time_varying).
+class KalmanEstimator final : public Estimator {
+ public:
+  KalmanEstimator(const AugmentedModel& model, const ProcessCovariance& W, const MeasurementCovariance& V,
+                  double initial_wind_std)
+      : filter_(model, W, V, initial_wind_std) {}
+  void reset(const EstimatorInput& in) override { filter_.reset(in.y); }
+  void update(const EstimatorInput& in) override { filter_.update(in.u_prev, in.y); }
+  StateVector state() const override { return filter_.state(); }
+  DisturbanceVector disturbance() const override { return filter_.disturbance(); }
+
+ private:
+  KalmanFilter filter_;
+};
+
 /// The true model state and the true wind: the baseline every estimator is compared with.
 class GroundTruthEstimator final : public Estimator {
  public:
@@ -54,8 +70,17 @@ class GroundTruthEstimator final : public Estimator {
   DisturbanceVector d_ = DisturbanceVector::Zero();
 };
 
-/// The estimator observer.type names; `L` is the designed observer gain (Luenberger only).
-std::unique_ptr<Estimator> make_estimator(const ObserverConfig& config, const AugmentedModel& model,
-                                          const ObserverGainMatrix& L);
+/// What the estimators are built from: the augmented model, the designed gain, and the
+/// covariances of the Kalman design (observer/kalman.hpp).
+struct EstimatorDesign {
+  AugmentedModel model;
+  ObserverGainMatrix L = ObserverGainMatrix::Zero();
+  ProcessCovariance W = ProcessCovariance::Zero();
+  MeasurementCovariance V = MeasurementCovariance::Zero();
+};
+
+/// The estimator observer.type (and, for the Kalman design, observer.kalman.gain) names: the
+/// Luenberger observer with the designed gain L, the time-varying Kalman filter, or the truth.
+std::unique_ptr<Estimator> make_estimator(const ObserverConfig& config, const EstimatorDesign& design);
 
 }  // namespace quadmpc::observer

@@ -21,8 +21,9 @@ using MeasurementCovariance = Eigen::Matrix<double, kStates, kStates>;   ///< V
 /// positive definite [SI unit of each state].
 inline constexpr double kMeasurementStdFloor = 1e-4;
 
-/// W = diag(state_std^2 (10 entries), wind_rate^2 dt (3 entries)): independent per-step noise
-/// on each model state and a random walk of the wind over one period dt [s].
+/// W = diag(position_std^2 (x, y, z), state_std^2 (the other 7), wind_rate^2 dt (3 entries)):
+/// independent per-step noise on each model state and a random walk of the wind over one period
+/// dt [s].
 ProcessCovariance process_covariance(const KalmanConfig& k, double dt);
 
 /// V = diag(position_std^2 (x, y, z), other_std^2 (the other 7)), each std at least
@@ -37,5 +38,37 @@ ObserverDesign design_kalman(const model::DiscreteModel& m, const ProcessCovaria
 /// The error covariance of the filter in its current-estimate form (after the correction):
 /// P+ = P - P C' (C P C' + V)^-1 C P, from the design's predicted-error covariance P.
 ProcessCovariance corrected_covariance(const ProcessCovariance& P, const MeasurementCovariance& V);
+
+/// The Kalman filter of the augmented model with a gain computed at every step
+/// (observer.kalman.gain: time_varying), in the same current-estimate form as the observer:
+///   predict  z- = A z + B u_{k-1},  P- = A P A' + W
+///   correct  K = P- C' (C P- C' + V)^-1,  z = z- + K (y_k - C z-),
+///            P = (I - K C) P- (I - K C)' + K V K'   (Joseph form: stays symmetric PSD)
+/// from z_0 = [y_0; 0] with P_0 = blockdiag(V, initial_wind_std^2 I3): the first measurement as
+/// the state estimate, with its own noise as the error covariance, and a zero wind estimate.
+/// Its gain tends to the steady-state one (design_kalman) as P tends to corrected_covariance of the
+/// filter Riccati equation's solution. Fixed-size storage: no heap allocation per step.
+class KalmanFilter {
+ public:
+  KalmanFilter(const AugmentedModel& model, const ProcessCovariance& W, const MeasurementCovariance& V,
+               double initial_wind_std);
+  void reset(const StateVector& y0);
+  void update(const InputVector& u_prev, const StateVector& y);
+  StateVector state() const { return z_.head<kStates>(); }
+  DisturbanceVector disturbance() const { return z_.tail<kDisturbances>(); }
+  /// The error covariance after the last correction.
+  const ProcessCovariance& covariance() const { return P_; }
+  /// The gain of the last correction (zero before the first update).
+  const ObserverGainMatrix& gain() const { return K_; }
+
+ private:
+  AugmentedModel model_;
+  ProcessCovariance W_;
+  MeasurementCovariance V_;
+  double initial_wind_var_;
+  AugmentedVector z_ = AugmentedVector::Zero();
+  ProcessCovariance P_ = ProcessCovariance::Zero();
+  ObserverGainMatrix K_ = ObserverGainMatrix::Zero();
+};
 
 }  // namespace quadmpc::observer

@@ -34,19 +34,47 @@ struct EnumNames<ObserverDesignMethod> {
        {"kalman", ObserverDesignMethod::kKalman}}};
 };
 
+/// Which gain the Kalman filter runs with (observer.kalman.gain).
+enum class KalmanGain {
+  kSteadyState,  ///< the steady-state gain from the filter Riccati equation at every step
+  kTimeVarying,  ///< the gain of each step from the propagated covariance, from the initial one
+};
+
+template <>
+struct EnumNames<KalmanGain> {
+  static constexpr std::array<std::pair<std::string_view, KalmanGain>, 2> kNames{
+      {{"steady_state", KalmanGain::kSteadyState}, {"time_varying", KalmanGain::kTimeVarying}}};
+};
+
 /// The process noise the Kalman design assumes (observer.kalman.*); the measurement noise is the
 /// scenario's noise.* (observer/kalman.hpp).
 struct KalmanConfig {
-  double state_std = 1e-3;  ///< per-period process noise std on each model state [SI unit of each]
+  KalmanGain gain = KalmanGain::kSteadyState;
+  double initial_wind_std = 1.0;  ///< time_varying: prior std of the wind at t = 0 [m/s^2]
+  double position_std = 1e-3;  ///< per-period process noise std on x, y, z [m]
+  double state_std = 1e-3;     ///< per-period process noise std on the other 7 model states [SI unit of each]
   double wind_rate = 0.05;  ///< random-walk rate of the wind [m/s^2 per sqrt(s)]
 
   /// The observer.kalman.* keys (common/fields.hpp).
   template <class Archive, class Self>
   static void fields(Archive& a, Self& k) {
+    a.choice("gain", k.gain,
+             {.doc = "`steady_state` (the gain of the filter Riccati equation's solution at every step) or "
+                     "`time_varying` (each step's gain from the covariance propagated from the first measurement's: "
+                     "the optimal filter from t = 0, which converges to the steady-state one)",
+              .note = "`time_varying` needs observer.design: kalman"});
+    a.number("initial_wind_std", k.initial_wind_std,
+             {.unit = "m/s^2", .check = Check::positive(),
+              .doc = "time_varying: std of the wind estimate's error at t = 0 (the estimate starts at 0; the state "
+                     "estimate starts at the first measurement with the covariance of noise.*)"});
+    a.number("position_std", k.position_std,
+             {.unit = "m", .check = Check::positive(),
+              .doc = "std of the process noise on x, y, z per control period (W's first 3 diagonal entries are its "
+                     "square)"});
     a.number("state_std", k.state_std,
              {.check = Check::positive(),
-              .doc = "std of the process noise on each of the 10 model states per control period, in the SI unit "
-                     "of each (W's first 10 diagonal entries are its square)"});
+              .doc = "std of the process noise on the other 7 model states per control period, in the SI unit of "
+                     "each (W's next 7 diagonal entries are its square)"});
     a.number("wind_rate", k.wind_rate,
              {.unit = "m/s^2/sqrt(s)", .check = Check::positive(),
               .doc = "random-walk rate of the wind: its std grows by wind_rate sqrt(dt) per period (W's last 3 "

@@ -65,6 +65,9 @@ observer:
   eigenvalues: [-0.1, -0.1, -0.1, -0.03, -0.03, -0.03, 0.3, 0.3, 0.6, 0.6, -0.05, -0.05, -0.05]
   design: kalman
   kalman:
+    gain: time_varying
+    initial_wind_std: 1
+    position_std: 1e-04
     state_std: 0.001
     wind_rate: 0.05
 forest:
