@@ -615,6 +615,19 @@ void expand_forest(Scenario& s, const std::string& source, Locations& locations)
   }
 }
 
+/// plant.vehicle.*: each key the scenario leaves unset (in the file and by --set) is the model's,
+/// from vehicle.*, so by default the plant flies the vehicle the controller is designed for.
+void inherit_plant_vehicle(Scenario& s, const Locations& locations) {
+  const auto unset = [&](const std::string& key) { return locations.count("plant.vehicle." + key) == 0; };
+  VehicleParams& plant = s.plant.vehicle;
+  if (unset("mass")) plant.mass = s.vehicle.mass;
+  if (unset("arm_length")) plant.arm_length = s.vehicle.arm_length;
+  for (int i = 0; i < 3; ++i)
+    if (unset("inertia." + std::to_string(i))) plant.inertia[i] = s.vehicle.inertia[i];
+  if (unset("yaw_moment_coefficient")) plant.yaw_moment_coefficient = s.vehicle.yaw_moment_coefficient;
+  plant.radius = s.vehicle.radius;  // not a plant key: clearance uses vehicle.radius
+}
+
 std::string read_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
@@ -655,6 +668,7 @@ Scenario load_scenario_string(const std::string& yaml_text, const std::string& s
     decoder.fail(root, "", "top level is not a map (expected a mapping of keys, got " + describe(root) + ")");
   root_slot(scenario)->decode(root, "", decoder);
   for (std::size_t i = 0; i < overrides.size(); ++i) apply_override(scenario, overrides[i], i, locations);
+  inherit_plant_vehicle(scenario, locations);
   if (scenario.forest.enabled) expand_forest(scenario, source_name, locations);
   scenario_detail::validate_located(scenario, source_name, locations);
   if (key_locations) {

@@ -24,6 +24,7 @@ constexpr std::uint64_t kNoiseStream = 1;
 constexpr std::uint64_t kTiltStream = 2;
 constexpr std::uint64_t kFaultStream = 3;
 constexpr std::uint64_t kWindStream = 5;
+constexpr std::uint64_t kRotorStream = 6;
 
 /// The rotor forces [N] for the input deviation u: hover + u, within [0, m g / 2] (the MPC's
 /// bounds; tilt compensation can push past them, and a rotor cannot).
@@ -69,6 +70,14 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
   Random noise_rng(Random::derive(s.seed, kNoiseStream));
   FlightRecorder recorder(s, steps);
 
+  // The plant: its own rigid body (plant.vehicle.*, the model's unless set) and rotors that lag
+  // and are noisy (plant.rotor_*), each as strong as the model's rotor (F_max = m g / 2 of the
+  // model), spinning at the plant's hover force at t = 0.
+  const plant::QuadrotorParams plant_params = plant::QuadrotorParams::from(s.plant.vehicle, s.gravity);
+  const double max_force = 2.0 * design.params.hover_force();
+  plant::Rotors rotors(s.plant.rotor_time_constant, s.plant.rotor_force_std, max_force,
+                       InputVector::Constant(std::min(plant_params.hover_force(), max_force)),
+                       Random(Random::derive(s.seed, kRotorStream)));
   PlantState x = plant::hover_state(s.start_position);
   InputVector u_prev = InputVector::Zero();
   for (int k = 0; k < steps; ++k) {
@@ -135,8 +144,10 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
     if (on_step) on_step(row, *controller);
     recorder.record(row, facts);
 
-    // 7. Plant: hold the rotor forces and the wind over the period.
-    x = plant::simulate_period(design.params, x, row.F, row.d_true, cfg.dt, s.plant_substeps);
+    // 7. Plant: the rotors follow the commanded forces, the wind is held over the period.
+    rotors.begin_period(row.F);
+    x = plant::simulate_period(plant_params, x, rotors, row.d_true, cfg.dt, s.plant.substeps);
+    rotors.end_period(cfg.dt);
     u_prev = u;
   }
   return recorder.finish(x, faults ? faults->injected() : 0,

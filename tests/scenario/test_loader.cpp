@@ -45,7 +45,11 @@ Scenario everything_changed() {
   s.wind.acceleration = Vector3(0.5, -0.25, 0.0);
   s.noise_position_std = 0.05;
   s.noise_other_std = 0.001;
-  s.plant_substeps = 1000;
+  s.plant.substeps = 1000;
+  s.plant.vehicle.mass = 0.6;
+  s.plant.vehicle.inertia = Vector3(1e-3, 2e-3, 3e-3);
+  s.plant.rotor_time_constant = 0.02;
+  s.plant.rotor_force_std = 0.01;
   s.controller.dt = 0.05;
   s.controller.discretization = Discretization::kEuler;
   s.controller.solver = SolverKind::kRiccati;
@@ -101,6 +105,25 @@ TEST(DefaultScenario, ForestGeometry) {
 }
 
 TEST(Load, EmptyMapIsAllDefaults) { EXPECT_EQ(load("{}"), Scenario{}); }
+
+TEST(Load, PlantVehicleIsTheModelUnlessSet) {
+  // Not set at all: each plant.vehicle.* key is its vehicle.* key.
+  Scenario s = load("vehicle:\n  mass: 0.6\n  inertia: [1e-3, 2e-3, 3e-3]\n  yaw_moment_coefficient: 0.02\n");
+  EXPECT_EQ(s.plant.vehicle.mass, 0.6);
+  EXPECT_EQ(s.plant.vehicle.inertia, Vector3(1e-3, 2e-3, 3e-3));
+  EXPECT_EQ(s.plant.vehicle.yaw_moment_coefficient, 0.02);
+  EXPECT_EQ(s.plant.vehicle.arm_length, s.vehicle.arm_length);
+  // A key set in the file, or by --set (one list element), is the plant's own; the rest follow.
+  s = load("vehicle: {mass: 0.6, arm_length: 0.3, inertia: [1e-3, 2e-3, 3e-3]}\nplant:\n  vehicle:\n    mass: 0.72\n",
+           {"plant.vehicle.inertia.1=5e-3", "vehicle.inertia.2=4e-3"});
+  EXPECT_EQ(s.vehicle.mass, 0.6);
+  EXPECT_EQ(s.plant.vehicle.mass, 0.72);
+  EXPECT_EQ(s.plant.vehicle.arm_length, 0.3);
+  EXPECT_EQ(s.plant.vehicle.inertia, Vector3(1e-3, 5e-3, 4e-3));
+  // The resolved YAML states the plant's keys, and reloads to the same scenario.
+  EXPECT_EQ(load(to_yaml(s)), s);
+  EXPECT_NE(to_yaml(s).find("    mass: 0.72\n"), std::string::npos);
+}
 
 TEST(Load, IntegersAcceptedForDoubles) {
   const Scenario s = load("duration: 30\ngoal:\n  position: [10, 0, 1]\n  tolerance: 1\n");

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "quadmpc/common/types.hpp"
+#include "quadmpc/plant/rotors.hpp"
 #include "quadmpc/plant/vehicle.hpp"
 
 namespace quadmpc::plant {
@@ -70,6 +71,11 @@ PlantState rk4_step(const QuadrotorParams& prm, const PlantState& x, const Input
 
 /// Advances x over one control period dt [s] in `substeps` RK4 steps.
 PlantState simulate_period(const QuadrotorParams& prm, const PlantState& x, const InputVector& F,
+                           const Vector3& a_wind, double dt, int substeps);
+
+/// Advances x over one control period dt [s] in `substeps` RK4 steps, each stage with the forces
+/// the rotors apply at its time into the period (rotors.hpp: lag, noise, bounds).
+PlantState simulate_period(const QuadrotorParams& prm, const PlantState& x, const Rotors& rotors,
                            const Vector3& a_wind, double dt, int substeps);
 
 /// Hover at position p_W: all other states zero.

@@ -15,6 +15,7 @@
 #include "quadmpc/mpc/controller_config.hpp"
 #include "quadmpc/observer/observer_config.hpp"
 #include "quadmpc/obstacles/cylinder.hpp"
+#include "quadmpc/plant/plant_config.hpp"
 #include "quadmpc/plant/vehicle.hpp"
 #include "quadmpc/wind/wind.hpp"
 
@@ -37,7 +38,7 @@ struct Scenario {
   WindConfig wind;                        ///< the disturbance model
   double noise_position_std = 0.0;        ///< [m] on x, y, z
   double noise_other_std = 0.0;           ///< on the other 7 measured states (SI units)
-  int plant_substeps = 10;                ///< RK4 substeps per control period
+  PlantConfig plant;                      ///< the simulated vehicle and its rotors
   ControllerConfig controller;
   ObserverConfig observer;
   /// Random forest: when enabled, the loader draws obstacles, start, goal and wind from `seed`
@@ -51,7 +52,7 @@ struct Scenario {
     a.integer("seed", s.seed, {.doc = "drives every random draw (noise, halfplane tilts, forests, faults)"});
     a.number("duration", s.duration, {.unit = "s", .check = Check::positive(), .doc = "simulated time"});
     a.number("gravity", s.gravity, {.unit = "m/s^2", .check = Check::positive(), .doc = "gravitational acceleration g"});
-    a.group("vehicle", s.vehicle, "the vehicle the controller is designed for and the plant flies");
+    a.group("vehicle", s.vehicle, "the vehicle the controller is designed for (and the plant flies, unless plant.vehicle.* says otherwise)");
     a.group("start", "where the flight starts", [&](auto& g) {
       g.numbers("position", vector_fields(s.start_position),
                 {.unit = "m", .doc = "initial position (at rest, level)", .note = "outside every inflated obstacle"});
@@ -74,9 +75,7 @@ struct Scenario {
                {.check = Check::non_negative(),
                 .doc = "measurement noise std on the other 7 measured states, in the SI unit of each (paper: 0.001)"});
     });
-    a.group("plant", "the simulated vehicle", [&](auto& g) {
-      g.integer("substeps", s.plant_substeps, {.check = Check::range(1, 1000), .doc = "RK4 substeps per control period"});
-    });
+    a.group("plant", s.plant, "the simulated vehicle");
     a.group("controller", s.controller, "the two-stage MPC");
     a.group("observer", s.observer, "the observer of state and wind");
     a.group("forest", s.forest, "random forest");
