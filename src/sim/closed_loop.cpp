@@ -58,7 +58,8 @@ RunResult run_closed_loop(const Scenario& s, const ControllerDesign& design, con
       mpc::make_controller(cfg.type, mpc_model(design, cfg), std::move(solver), settings);
   const std::unique_ptr<observer::Estimator> estimator =
       observer::make_estimator(s.observer, observer::augment(design.discrete), design.observer.L);
-  const std::unique_ptr<wind::WindModel> wind = wind::make_wind(s.wind, Random::derive(s.seed, kWindStream));
+  const std::unique_ptr<wind::WindModel> wind =
+      wind::make_wind(s.wind, cfg.dt, Random::derive(s.seed, kWindStream));
   planner::ObstaclePlanner planner(s.obstacles, s.goal_position, planner_settings(s, design),
                                    Random(Random::derive(s.seed, kTiltStream)));
   target::TargetSelector selector;
