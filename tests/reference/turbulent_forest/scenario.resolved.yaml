@@ -1,0 +1,88 @@
+# quadmpc scenario, fully resolved (every key; units and meaning in scenarios/README.md).
+name: "turbulent_forest"
+seed: 3
+duration: 10
+gravity: 9.81
+vehicle:
+  mass: 0.468
+  arm_length: 0.225
+  inertia: [0.004856, 0.004856, 0.008801]
+  yaw_moment_coefficient: 0.0383
+  radius: 0.3
+start:
+  position: [0, 0, 1]
+goal:
+  position: [10, -1.1450047281749285, 1]
+  tolerance: 0.05
+obstacles:
+  - {center: [3.5369668406813695, -4.72209653055654], radius: 0.5331621015312463}
+  - {center: [5.8660898971636986, 4.0031944806365445], radius: 0.35452504852125694}
+  - {center: [7.997771897725271, -3.761263997971993], radius: 0.36170161588359456}
+  - {center: [9.079838572393964, 0.7480397756359691], radius: 0.3373351367697554}
+  - {center: [1.599721807133776, 4.630602654733005], radius: 0.4896017758582366}
+  - {center: [1.1809466372263189, -2.7203775562667074], radius: 0.5099006704817644}
+wind:
+  model: dryden
+  acceleration: [-0.6263825211286893, 0.7449869547464569, 0]
+  gusts:
+    amplitude: 1
+    duration: 2
+    interval: 5
+  dryden:
+    intensity: [0.8, 0.8, 0.4]
+    length_scale: [23, 23, 3]
+    airspeed: 3
+    drag_coefficient: 0.53
+noise:
+  position_std: 0.05
+  other_std: 0.001
+plant:
+  substeps: 10
+controller:
+  type: mpc
+  dt: 0.1
+  discretization: zoh
+  solver: riccati
+  stage1:
+    horizon: 10
+  stage2:
+    horizon: 30
+    terminal_level: 0.01
+  weights:
+    position_xy: 1
+    position_z: 1
+    velocity: 1
+    angle: 1
+    angular_rate: 1
+    input: 0.02
+  max_tilt: 0.5
+  obstacle_margin: 0.1
+  random_tilt: 0.05
+  soft_penalty: 1000
+  stage2_switch_margin: 0.05
+  max_iterations: 100
+  tilt_compensation: true
+  fault_injection:
+    fraction: 0
+    mode: mixed
+observer:
+  type: luenberger
+  eigenvalues: [-0.1, -0.1, -0.1, -0.03, -0.03, -0.03, 0.3, 0.3, 0.6, 0.6, -0.05, -0.05, -0.05]
+  design: decoupled
+  kalman:
+    state_std: 0.001
+    wind_rate: 0.05
+forest:
+  enabled: false
+  count: [6, 12]
+  radius: [0.3, 0.6]
+  spacing: 0.5
+  corridor_width: 1
+  corridor_segments: 4
+  corridor_lateral: 1.5
+  length: 10
+  width: 10
+  goal_y: [-1.5, 1.5]
+  altitude: 1
+  endpoint_clearance: 1
+  wind: [0, 1]
