@@ -71,16 +71,21 @@ DrydenWind::DrydenWind(const Vector3& mean_W, const DrydenConfig& dryden, double
 }
 
 Vector3 DrydenWind::acceleration(double) {
+  // Five standard normals per period, drawn in this order: u, then v's two, then w's two (one
+  // statement each: the order of a constructor's arguments is unspecified).
+  const auto normal2 = [this] {
+    Eigen::Vector2d n;
+    n[0] = rng_.normal();
+    n[1] = rng_.normal();
+    return n;
+  };
   if (!started_) {  // the stationary distribution: unit variance, identity covariance
     x_u_ = rng_.normal();
-    for (auto& x : x_) x = Eigen::Vector2d(rng_.normal(), rng_.normal());
+    for (auto& x : x_) x = normal2();
     started_ = true;
   } else {
     x_u_ = a_u_ * x_u_ + b_u_ * rng_.normal();
-    for (int i = 0; i < 2; ++i) {
-      const Eigen::Vector2d n(rng_.normal(), rng_.normal());
-      x_[i] = phi_[i] * x_[i] + chol_[i] * n;
-    }
+    for (int i = 0; i < 2; ++i) x_[i] = phi_[i] * x_[i] + chol_[i] * normal2();
   }
   const auto output = [](const Eigen::Vector2d& x) { return 0.5 * (x[0] + std::numbers::sqrt3 * x[1]); };
   velocity_ = sigma_.cwiseProduct(Vector3(x_u_, output(x_[0]), output(x_[1])));
