@@ -126,7 +126,8 @@ std::string analysis_text(const Scenario& s, const sim::BasicControllerDesign<NX
   }
   o << "\n  largest eigenvalue error: " << d.observer.max_eigenvalue_error << "\n";
   if (s.observer.design == ObserverDesignMethod::kKalman)
-    o << "  Kalman design: W = diag(" << d.process_covariance(0, 0) << " x " << kStates << ", "
+    o << "  Kalman design (" << enum_name(s.observer.kalman.gain) << " gain): W = diag("
+      << d.process_covariance(0, 0) << " x 3, " << d.process_covariance(3, 3) << " x " << kStates - 3 << ", "
       << d.process_covariance(kAugmented - 1, kAugmented - 1) << " x 3) per period, V = diag("
       << d.measurement_covariance(0, 0) << " x 3, " << d.measurement_covariance(3, 3) << " x " << kStates - 3
       << ")\n";

@@ -3,19 +3,18 @@
 namespace quadmpc::observer {
 
 template <int NX>
-std::unique_ptr<BasicEstimator<NX>> make_estimator(const ObserverConfig& config, const BasicAugmentedModel<NX>& model,
-                                                   const std::type_identity_t<ObserverGainMatrixN<NX>>& L) {
+std::unique_ptr<BasicEstimator<NX>> make_estimator(const ObserverConfig& config, const BasicEstimatorDesign<NX>& design) {
   switch (config.type) {
     case EstimatorKind::kGroundTruth: return std::make_unique<BasicGroundTruthEstimator<NX>>();
     case EstimatorKind::kLuenberger: break;
   }
-  return std::make_unique<BasicLuenbergerEstimator<NX>>(model, L);
+  if (config.design == ObserverDesignMethod::kKalman && config.kalman.gain == KalmanGain::kTimeVarying)
+    return std::make_unique<BasicKalmanEstimator<NX>>(design.model, design.W, design.V, config.kalman.initial_wind_std);
+  return std::make_unique<BasicLuenbergerEstimator<NX>>(design.model, design.L);
 }
 template std::unique_ptr<BasicEstimator<kPaperStates>> make_estimator(const ObserverConfig&,
-                                                                      const BasicAugmentedModel<kPaperStates>&,
-                                                                      const ObserverGainMatrixN<kPaperStates>&);
+                                                                      const BasicEstimatorDesign<kPaperStates>&);
 template std::unique_ptr<BasicEstimator<kFullStates>> make_estimator(const ObserverConfig&,
-                                                                     const BasicAugmentedModel<kFullStates>&,
-                                                                     const ObserverGainMatrixN<kFullStates>&);
+                                                                     const BasicEstimatorDesign<kFullStates>&);
 
 }  // namespace quadmpc::observer

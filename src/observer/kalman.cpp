@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include "quadmpc/design/rank.hpp"
@@ -14,7 +15,8 @@ ProcessCovarianceN<NX> process_covariance(const KalmanConfig& k, double dt) {
   QUADMPC_MODEL_TYPES(NX);
   using ProcessCovariance = ProcessCovarianceN<NX>;
   ProcessCovariance W = ProcessCovariance::Zero();
-  W.diagonal().template head<kStates>().setConstant(k.state_std * k.state_std);
+  W.diagonal().template head<3>().setConstant(k.position_std * k.position_std);
+  W.diagonal().template segment<kStates - 3>(3).setConstant(k.state_std * k.state_std);
   W.diagonal().template tail<kDisturbances>().setConstant(k.wind_rate * k.wind_rate * dt);
   return W;
 }
@@ -72,6 +74,34 @@ ProcessCovarianceN<NX> corrected_covariance(const ProcessCovarianceN<NX>& P, con
   return 0.5 * (Pc + Pc.transpose());
 }
 
+template <int NX>
+BasicKalmanFilter<NX>::BasicKalmanFilter(const BasicAugmentedModel<NX>& model, const ProcessCovariance& W,
+                                         const MeasurementCovariance& V, double initial_wind_std)
+    : model_(model), W_(W), V_(V), initial_wind_var_(initial_wind_std * initial_wind_std) {}
+
+template <int NX>
+void BasicKalmanFilter<NX>::reset(const StateVector& y0) {
+  z_.template head<kStates>() = y0;
+  z_.template tail<kDisturbances>().setZero();
+  P_.setZero();
+  P_.template topLeftCorner<kStates, kStates>() = V_;
+  P_.template bottomRightCorner<kDisturbances, kDisturbances>().diagonal().setConstant(initial_wind_var_);
+  K_.setZero();
+}
+
+template <int NX>
+void BasicKalmanFilter<NX>::update(const InputVector& u_prev, const StateVector& y) {
+  const AugmentedVector predicted = model_.A * z_ + model_.B * u_prev;
+  const ProcessCovariance P_pred = model_.A * P_ * model_.A.transpose() + W_;
+  const ObserverGainMatrix PCt = P_pred * model_.C.transpose();
+  const MeasurementCovariance S = model_.C * PCt + V_;
+  K_ = S.llt().solve(PCt.transpose()).transpose();
+  z_ = predicted + K_ * (y - model_.C * predicted);
+  const ProcessCovariance I_KC = ProcessCovariance::Identity() - K_ * model_.C;
+  P_ = I_KC * P_pred * I_KC.transpose() + K_ * V_ * K_.transpose();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+}
+
 #define QUADMPC_KALMAN_INSTANTIATE(NX)                                                              \
   template ProcessCovarianceN<NX> process_covariance<NX>(const KalmanConfig&, double);              \
   template MeasurementCovarianceN<NX> measurement_covariance<NX>(double, double);                   \
@@ -79,7 +109,8 @@ ProcessCovarianceN<NX> corrected_covariance(const ProcessCovarianceN<NX>& P, con
                                                  const ProcessCovarianceN<NX>&,                     \
                                                  const MeasurementCovarianceN<NX>&);                \
   template ProcessCovarianceN<NX> corrected_covariance(const ProcessCovarianceN<NX>&,               \
-                                                       const MeasurementCovarianceN<NX>&);
+                                                       const MeasurementCovarianceN<NX>&);          \
+  template class BasicKalmanFilter<NX>;
 QUADMPC_KALMAN_INSTANTIATE(kPaperStates)
 QUADMPC_KALMAN_INSTANTIATE(kFullStates)
 #undef QUADMPC_KALMAN_INSTANTIATE

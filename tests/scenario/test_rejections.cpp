@@ -149,6 +149,30 @@ const std::vector<BadInput> kBadInputs = {
   {"InflationByVehicleRadius", "vehicle: {radius: 3}\nobstacles:\n  - {center: [2, 1], radius: 0.5}\n", {},
    "bad.yaml:3:5: obstacles.0: inflated obstacle contains the start position (expected an x-y distance from "
    "start.position (0, 0) of at least 3.6 m = radius + vehicle.radius + controller.obstacle_margin, got 2.236 m)"},
+  // Dryden turbulence (wind.dryden.*).
+  {"DrydenNegativeIntensity", "wind:\n  model: dryden\n  dryden:\n    intensity: [0.5, -0.1, 0.2]\n", {},
+   "bad.yaml:4:22: wind.dryden.intensity.1: out of range (expected >= 0 m/s, got -0.1)"},
+  {"DrydenIntensityTooShort", "wind:\n  dryden:\n    intensity: [0.5, 0.2]\n", {},
+   "bad.yaml:3:16: wind.dryden.intensity: wrong length (expected a list of 3 numbers, got a list of 2)"},
+  {"DrydenZeroLengthScale", "wind:\n  dryden:\n    length_scale: [23, 23, 0]\n", {},
+   "bad.yaml:3:28: wind.dryden.length_scale.2: out of range (expected > 0 m, got 0)"},
+  {"DrydenInfiniteLengthScale", "wind:\n  dryden:\n    length_scale: [.inf, 23, 3]\n", {},
+   "bad.yaml:3:20: wind.dryden.length_scale.0: non-finite number (expected a finite number, got '.inf')"},
+  {"DrydenZeroAirspeed", "wind:\n  dryden:\n    airspeed: 0\n", {},
+   "bad.yaml:3:15: wind.dryden.airspeed: out of range (expected > 0 m/s, got 0)"},
+  {"DrydenNanAirspeed", "wind:\n  dryden:\n    airspeed: .nan\n", {},
+   "bad.yaml:3:15: wind.dryden.airspeed: non-finite number (expected a finite number, got '.nan')"},
+  {"DrydenNegativeDrag", "wind:\n  dryden: {drag_coefficient: -0.5}\n", {},
+   "bad.yaml:2:30: wind.dryden.drag_coefficient: out of range (expected >= 0 1/s, got -0.5)"},
+  {"DrydenTextDrag", "wind:\n  dryden: {drag_coefficient: strong}\n", {},
+   "bad.yaml:2:30: wind.dryden.drag_coefficient: wrong type (expected a number, got 'strong')"},
+  {"DrydenOverrideAirspeed", "{}", {"wind.model=dryden", "wind.dryden.airspeed=-2"},
+   "--set:2:22: wind.dryden.airspeed: out of range (expected > 0 m/s, got -2)"},
+  {"DrydenUnknownKey", "wind:\n  dryden:\n    sigma: 1\n", {},
+   "bad.yaml:3:5: wind.dryden.sigma: unknown key (expected one of intensity, length_scale, airspeed, "
+   "drag_coefficient; did you mean 'airspeed'?)"},
+  {"DrydenMisspelledModel", "wind:\n  model: dryde\n", {},
+   "bad.yaml:2:10: wind.model: unknown value (expected constant, gusts or dryden, got 'dryde')"},
   // Observer eigenvalues.
   {"EigenvalueOutsideUnitCircle",
    "observer:\n  eigenvalues: [-0.1, -0.1, -0.1, -0.03, -0.03, -0.03, 0.3, 0.3, 0.6, 1.2, -0.05, -0.05, -0.05]\n", {},
@@ -167,6 +191,9 @@ const std::vector<BadInput> kBadInputs = {
    "observer:\n  eigenvalues: [-0.1, -0.1, -0.1, -0.03, -0.03, -0.03, 0.3, 0.3, 0.6, 0.6, -0.05, -0.05, [0.1, 0.1]]\n", {},
    "bad.yaml:2:90: observer.eigenvalues.12: complex eigenvalue without its conjugate (expected [0.1, -0.1] as the "
    "next entry, got the end of the list)"},
+  {"TimeVaryingGainWithoutKalman", "observer:\n  kalman:\n    gain: time_varying\n", {},
+   "bad.yaml:3:11: observer.kalman.gain: time-varying gain without the Kalman design (expected observer.design: "
+   "kalman, got observer.design: place)"},
   {"EigenvalueBadShape", "observer:\n  eigenvalues: [[0.1, 0.2, 0.3]]\n", {},
    "bad.yaml:2:17: observer.eigenvalues.0: wrong length (expected a number or a [re, im] list, got a list of 3)"},
   // Documents and syntax.

@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include "quadmpc/common/types.hpp"
+#include "quadmpc/observer/kalman.hpp"
 #include "quadmpc/observer/luenberger.hpp"
 #include "quadmpc/observer/observer_config.hpp"
 
@@ -53,6 +54,25 @@ class BasicLuenbergerEstimator final : public BasicEstimator<NX> {
 };
 using LuenbergerEstimator = BasicLuenbergerEstimator<kStates>;
 
+/// The Kalman filter with its gain recomputed each step (observer.kalman.gain: time_varying).
+template <int NX>
+class BasicKalmanEstimator final : public BasicEstimator<NX> {
+ public:
+  QUADMPC_MODEL_TYPES(NX);
+  using EstimatorInput = BasicEstimatorInput<NX>;
+  BasicKalmanEstimator(const BasicAugmentedModel<NX>& model, const ProcessCovarianceN<NX>& W,
+                       const MeasurementCovarianceN<NX>& V, double initial_wind_std)
+      : filter_(model, W, V, initial_wind_std) {}
+  void reset(const EstimatorInput& in) override { filter_.reset(in.y); }
+  void update(const EstimatorInput& in) override { filter_.update(in.u_prev, in.y); }
+  StateVector state() const override { return filter_.state(); }
+  DisturbanceVector disturbance() const override { return filter_.disturbance(); }
+
+ private:
+  BasicKalmanFilter<NX> filter_;
+};
+using KalmanEstimator = BasicKalmanEstimator<kStates>;
+
 /// The true model state and the true wind: the baseline every estimator is compared with.
 template <int NX>
 class BasicGroundTruthEstimator final : public BasicEstimator<NX> {
@@ -70,9 +90,20 @@ class BasicGroundTruthEstimator final : public BasicEstimator<NX> {
 };
 using GroundTruthEstimator = BasicGroundTruthEstimator<kStates>;
 
-/// The estimator observer.type names; `L` is the designed observer gain (Luenberger only).
+/// What the estimators are built from: the augmented model, the designed gain, and the
+/// covariances of the Kalman design (observer/kalman.hpp).
 template <int NX>
-std::unique_ptr<BasicEstimator<NX>> make_estimator(const ObserverConfig& config, const BasicAugmentedModel<NX>& model,
-                                                   const std::type_identity_t<ObserverGainMatrixN<NX>>& L);
+struct BasicEstimatorDesign {
+  BasicAugmentedModel<NX> model;
+  ObserverGainMatrixN<NX> L = ObserverGainMatrixN<NX>::Zero();
+  ProcessCovarianceN<NX> W = ProcessCovarianceN<NX>::Zero();
+  MeasurementCovarianceN<NX> V = MeasurementCovarianceN<NX>::Zero();
+};
+using EstimatorDesign = BasicEstimatorDesign<kStates>;
+
+/// The estimator observer.type (and, for the Kalman design, observer.kalman.gain) names: the
+/// Luenberger observer with the designed gain L, the time-varying Kalman filter, or the truth.
+template <int NX>
+std::unique_ptr<BasicEstimator<NX>> make_estimator(const ObserverConfig& config, const BasicEstimatorDesign<NX>& design);
 
 }  // namespace quadmpc::observer
