@@ -7,7 +7,8 @@
 
 namespace quadmpc::sim {
 
-std::vector<RecordedQp> record_qps(const Scenario& s, const ControllerDesign& design, int count) {
+template <int NX>
+std::vector<BasicRecordedQp<NX>> record_qps(const Scenario& s, const BasicControllerDesign<NX>& design, int count) {
   const int steps = static_cast<int>(s.control_steps());
   count = std::max(1, std::min(count, steps));
   // Steps to keep: round(i (steps - 1) / (count - 1)), i = 0..count-1 (distinct for count <= steps).
@@ -17,13 +18,13 @@ std::vector<RecordedQp> record_qps(const Scenario& s, const ControllerDesign& de
         count == 1 ? 0
                    : static_cast<int>(std::lround(static_cast<double>(i) * (steps - 1) / (count - 1)));
   }
-  std::vector<RecordedQp> out;
+  std::vector<BasicRecordedQp<NX>> out;
   out.reserve(wanted.size());
   std::size_t next = 0;
   int k = 0;
-  run_closed_loop(s, design, [&](const LogRow& row, const mpc::Controller& c) {
+  run_closed_loop(s, design, [&](const LogRow& row, const mpc::BasicController<NX>& c) {
     if (next < wanted.size() && wanted[next] == k && c.last_qp() != nullptr) {
-      RecordedQp r;
+      BasicRecordedQp<NX> r;
       r.step = k;
       r.stage = row.stage;
       r.qp = *c.last_qp();
@@ -36,5 +37,8 @@ std::vector<RecordedQp> record_qps(const Scenario& s, const ControllerDesign& de
   });
   return out;
 }
+
+template std::vector<BasicRecordedQp<kPaperStates>> record_qps(const Scenario&, const BasicControllerDesign<kPaperStates>&, int);
+template std::vector<BasicRecordedQp<kFullStates>> record_qps(const Scenario&, const BasicControllerDesign<kFullStates>&, int);
 
 }  // namespace quadmpc::sim

@@ -30,8 +30,8 @@ TEST_P(BackendsAgree, SameOutcomeWithRiccatiAndIpopt) {
   const std::string path = std::string(QUADMPC_SOURCE_DIR) + "/scenarios/" + GetParam() + ".yaml";
   const Scenario r_s = load_scenario_file(path, {"controller.solver=riccati"});
   const Scenario i_s = load_scenario_file(path, {"controller.solver=ipopt"});
-  const sim::Summary r = sim::run_closed_loop(r_s, sim::design_controller(r_s)).summary;
-  const sim::Summary i = sim::run_closed_loop(i_s, sim::design_controller(i_s)).summary;
+  const sim::Summary r = sim::run_scenario(r_s).summary;  // the design of its controller.model
+  const sim::Summary i = sim::run_scenario(i_s).summary;
   EXPECT_EQ(r.reached_goal, i.reached_goal);
   EXPECT_EQ(r.collisions, i.collisions);
   EXPECT_EQ(r.collisions, 0);

@@ -255,13 +255,14 @@ LqrReference lqr_reference(const OcpQp& qp) {
   return ref;
 }
 
-double residual_scale(const OcpQp& qp, const OcpSolution& sol) {
+template <int NX>
+double residual_scale(const ocp::BasicOcpQp<NX>& qp, const ocp::BasicOcpSolution<NX>& sol) {
   double s = 0.0;
   auto upd = [&](const auto& v) {
     if (v.size() > 0) s = std::max(s, v.cwiseAbs().maxCoeff());
   };
   for (int k = 0; k <= qp.horizon; ++k) {
-    const ocp::Stage& st = qp.stages[k];
+    const auto& st = qp.stages[k];
     upd(st.q);
     upd(st.soft);
     upd(sol.mu_g[k]);
@@ -280,6 +281,9 @@ double residual_scale(const OcpQp& qp, const OcpSolution& sol) {
   s = std::max(s, std::abs(sol.mu_terminal));
   return 1.0 + s;
 }
+
+template double residual_scale(const ocp::BasicOcpQp<kPaperStates>&, const ocp::BasicOcpSolution<kPaperStates>&);
+template double residual_scale(const ocp::BasicOcpQp<kFullStates>&, const ocp::BasicOcpSolution<kFullStates>&);
 
 std::vector<QpExample> all_qp_examples() {
   std::vector<QpExample> out;

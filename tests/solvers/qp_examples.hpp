@@ -65,6 +65,7 @@ LqrReference lqr_reference(const ocp::OcpQp& qp);
 
 /// A scale for relative residual tolerances: 1 + the largest |entry| of the cost terms, soft
 /// weights and multipliers, so a tolerance reads "residual <= tol * scale".
-double residual_scale(const ocp::OcpQp& qp, const ocp::OcpSolution& sol);
+template <int NX>
+double residual_scale(const ocp::BasicOcpQp<NX>& qp, const ocp::BasicOcpSolution<NX>& sol);
 
 }  // namespace quadmpc::solvers::test

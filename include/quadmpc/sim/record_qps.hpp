@@ -11,15 +11,20 @@
 
 namespace quadmpc::sim {
 
-struct RecordedQp {
+/// One QP of the model with NX states.
+template <int NX>
+struct BasicRecordedQp {
   int step = 0;                              ///< control step k (t = k dt)
   int stage = 1;                             ///< MPC stage (1 or 2)
-  ocp::OcpQp qp;
-  std::optional<ocp::OcpSolution> warm_start;  ///< what the loop passed to the solver
+  ocp::BasicOcpQp<NX> qp;
+  std::optional<ocp::BasicOcpSolution<NX>> warm_start;  ///< what the loop passed to the solver
 };
+using RecordedQp = BasicRecordedQp<kStates>;
 
-/// Runs s in closed loop and keeps `count` of its QPs, evenly spread over the run's steps
-/// (first and last included; all of them when the run has fewer steps). count >= 1.
-std::vector<RecordedQp> record_qps(const Scenario& s, const ControllerDesign& design, int count);
+/// Runs s in closed loop with design (of s's controller.model) and keeps `count` of its QPs,
+/// evenly spread over the run's steps (first and last included; all of them when the run has
+/// fewer steps). count >= 1.
+template <int NX>
+std::vector<BasicRecordedQp<NX>> record_qps(const Scenario& s, const BasicControllerDesign<NX>& design, int count);
 
 }  // namespace quadmpc::sim
