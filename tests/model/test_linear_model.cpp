@@ -29,6 +29,18 @@ PlantJacobians finite_difference(const plant::QuadrotorParams& prm, const PlantS
   }
   return J;
 }
+
+// Central finite differences of the plant w.r.t. the wind acceleration a_wind [m/s^2], step h.
+Eigen::Matrix<double, kPlantStates, 3> wind_finite_difference(const plant::QuadrotorParams& prm, const PlantState& x,
+                                                              const InputVector& F, const Vector3& w, double h) {
+  Eigen::Matrix<double, kPlantStates, 3> D;
+  for (int j = 0; j < 3; ++j) {
+    Vector3 wp = w, wm = w;
+    wp(j) += h; wm(j) -= h;
+    D.col(j) = (plant::dynamics<double>(prm, x, F, wp) - plant::dynamics<double>(prm, x, F, wm)) / (2 * h);
+  }
+  return D;
+}
 }  // namespace
 
 TEST(LinearModel, JacobiansMatchFiniteDifferencesAtHoverAndAway) {
@@ -77,6 +89,42 @@ TEST(LinearModel, DroppedYawStatesDoNotAffectTheKeptRowsAtHover) {
     EXPECT_EQ(J.A(kPlantIndexOf[i], plant_index::kPsi), 0.0);
     EXPECT_EQ(J.A(kPlantIndexOf[i], plant_index::kR), 0.0);
   }
+}
+
+TEST(LinearModel, FullModelIsTheFiniteDifferenceJacobianAtHoverWithTheGoalYaw) {
+  // docs/model.md: the 12-state model is [x y z vx vy vz phi theta p q psi r] (phidot, thetadot
+  // are the body rates p, q), u = F - m g/4 [N], the wind acceleration [m/s^2] the disturbance.
+  using namespace plant_index;
+  const int plant_of[kFullStates] = {kX, kY, kZ, kVx, kVy, kVz, kPhi, kTheta, kP, kQ, kPsi, kR};
+  const auto prm = params();
+  const InputVector F = InputVector::Constant(prm.hover_force());
+  const Vector3 w = Vector3::Zero();
+  for (const double yaw : {0.0, 0.7, -2.5}) {  // [rad]
+    PlantState x = PlantState::Zero();
+    x(kPsi) = yaw;
+    const PlantJacobians Jfd = finite_difference(prm, x, F, w, 1e-6);
+    const Eigen::Matrix<double, kPlantStates, 3> Wfd = wind_finite_difference(prm, x, F, w, 1e-6);
+    const PlantJacobians J = plant_jacobians(prm, x, F, w);
+    const double tol = 1e-6 * (1 + Jfd.A.cwiseAbs().maxCoeff() + Jfd.B.cwiseAbs().maxCoeff());
+    EXPECT_LT((J.A - Jfd.A).cwiseAbs().maxCoeff(), tol) << "yaw " << yaw;
+    EXPECT_LT((J.B - Jfd.B).cwiseAbs().maxCoeff(), tol) << "yaw " << yaw;
+    // Nothing depends on psi itself at hover: the model holds for the absolute yaw.
+    EXPECT_LT(Jfd.A.col(kPsi).cwiseAbs().maxCoeff(), tol) << "yaw " << yaw;
+    const BasicContinuousModel<kFullStates> c = linearize_full_at_hover(prm, yaw);
+    for (int i = 0; i < kFullStates; ++i) {
+      for (int j = 0; j < kFullStates; ++j)
+        EXPECT_NEAR(c.Ac(i, j), Jfd.A(plant_of[i], plant_of[j]), tol) << "Ac(" << i << ", " << j << ") yaw " << yaw;
+      for (int j = 0; j < kInputs; ++j)
+        EXPECT_NEAR(c.Bc(i, j), Jfd.B(plant_of[i], j), tol) << "Bc(" << i << ", " << j << ") yaw " << yaw;
+      for (int j = 0; j < 3; ++j)
+        EXPECT_NEAR(c.Bdc(i, j), Wfd(plant_of[i], j), tol) << "Bdc(" << i << ", " << j << ") yaw " << yaw;
+    }
+  }
+  // The yaw rows (docs/model.md): psidot = r, rdot = kappa (F1 - F2 + F3 - F4) / Izz.
+  const BasicContinuousModel<kFullStates> c = linearize_full_at_hover(prm, 0.7);
+  EXPECT_NEAR(c.Ac(state_index::kPsi, state_index::kR), 1.0, 1e-12);
+  const double k = prm.yaw_moment_coefficient / prm.inertia(2);
+  EXPECT_LT((c.Bc.row(state_index::kR) - Eigen::RowVector4d(k, -k, k, -k)).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 TEST(LinearModel, EulerApproachesZohAsDtShrinks) {
