@@ -9,16 +9,22 @@
 using namespace quadmpc;
 
 namespace {
-mpc::MpcModel paper_mpc_model() {
+/// The MPC data of the NX-state hover model (the full one at the yaw `yaw` [rad]), with Q = I,
+/// R = 0.02 I and the DARE terminal cost and gain.
+template <int NX = kStates>
+mpc::BasicMpcModel<NX> hover_mpc_model(double yaw = 0.0) {
+  QUADMPC_MODEL_TYPES(NX);
   const auto prm = plant::QuadrotorParams::from(VehicleParams{}, 9.81);
-  const auto m = model::discretize(model::linearize_at_hover(prm), 0.1, Discretization::kZoh);
-  mpc::MpcModel mm;
+  model::BasicDiscreteModel<NX> m;
+  if constexpr (NX == kFullStates) m = model::discretize(model::linearize_full_at_hover(prm, yaw), 0.1, Discretization::kZoh);
+  else m = model::discretize(model::linearize_at_hover(prm), 0.1, Discretization::kZoh);
+  mpc::BasicMpcModel<NX> mm;
   mm.A = m.A;
   mm.B = m.B;
   mm.Bd = m.Bd;
   mm.Q = StateMatrix::Identity();
   mm.R = 0.02 * InputWeightMatrix::Identity();
-  const auto dare = design::solve_dare(mm.A, mm.B, mm.Q, mm.R);
+  const auto dare = design::solve_dare<NX>(mm.A, mm.B, mm.Q, mm.R);
   EXPECT_TRUE(dare.ok);
   mm.P = dare.P;
   mm.K = dare.K;
@@ -28,6 +34,7 @@ mpc::MpcModel paper_mpc_model() {
   mm.u_ub = InputVector::Constant(prm.hover_force());
   return mm;
 }
+mpc::MpcModel paper_mpc_model() { return hover_mpc_model<kStates>(); }
 }  // namespace
 
 TEST(MpcController, UnconstrainedStage2EqualsLqr) {
@@ -54,6 +61,31 @@ TEST(MpcController, UnconstrainedStage2EqualsLqr) {
       EXPECT_NEAR(InputVector(1, -1, 1, -1).dot(lqr), 0.0, 1e-9);
       EXPECT_LT((out.u - lqr).norm(), 1e-6 * (1 + lqr.norm()));
     }
+  }
+}
+
+TEST(MpcController, FullModelUnconstrainedStage2EqualsLqr) {
+  // The 12-state model (yaw 0.7 rad, no yaw-torque equality), with a yaw error: the first input
+  // is u_r - K (x - x_r) with the DARE gain, from both backends.
+  const double yaw = 0.7;
+  mpc::BasicMpcModel<kFullStates> mm = hover_mpc_model<kFullStates>(yaw);
+  mm.u_lb.setConstant(-1e3);
+  mm.u_ub.setConstant(1e3);
+  mm.zero_yaw_torque = false;
+  for (const SolverKind kind : {SolverKind::kIpopt, SolverKind::kRiccati}) {
+    mpc::BasicMpcController<kFullStates> c(mm, kind, solvers::SolverSettings{});
+    mpc::BasicControlInput<kFullStates> in;
+    in.x_hat << 0.3, -0.2, 0.1, 0.05, 0.0, 0.0, 0.01, -0.02, 0.0, 0.0, yaw + 0.1, 0.02;
+    in.x_r.head<3>() = Vector3(1.0, 0.5, 1.0);
+    in.x_r(state_index::kPsi) = yaw;
+    in.stage2 = true;
+    in.terminal_level = 0.0;  // set inactive: unconstrained
+    const auto out = c.step(in);
+    ASSERT_EQ(out.source, mpc::InputSource::kOptimal) << enum_name(kind);
+    const InputVector lqr = in.u_r - mm.K * (in.x_hat - in.x_r);
+    EXPECT_GT(std::abs(mpc::yaw_torque_row().dot(lqr)), 1e-3);  // the yaw error asks for a yaw torque
+    EXPECT_LT((out.u - lqr).norm(), 1e-6 * (1 + lqr.norm())) << enum_name(kind) << ": " << out.u.transpose()
+                                                             << " vs " << lqr.transpose();
   }
 }
 

@@ -14,12 +14,17 @@ namespace {
 model::DiscreteModel hover_model() {
   return model::discretize(model::linearize_at_hover(plant::QuadrotorParams{}), 0.1, Discretization::kZoh);
 }
+/// The 12-state model at hover with yaw 0.7 rad.
+model::BasicDiscreteModel<kFullStates> full_hover_model() {
+  return model::discretize(model::linearize_full_at_hover(plant::QuadrotorParams{}, 0.7), 0.1, Discretization::kZoh);
+}
 
 /// The paper's noise (0.05 m on positions, 0.001 on the rest) and the default process noise.
+template <int NX = kStates>
 struct PaperNoise {
   KalmanConfig k;
-  ProcessCovariance W = process_covariance(k, 0.1);
-  MeasurementCovariance V = measurement_covariance(0.05, 0.001);
+  ProcessCovarianceN<NX> W = process_covariance<NX>(k, 0.1);
+  MeasurementCovarianceN<NX> V = measurement_covariance<NX>(0.05, 0.001);
 };
 
 TEST(Kalman, CovariancesAreTheDocumentedDiagonals) {
@@ -39,23 +44,29 @@ TEST(Kalman, CovariancesAreTheDocumentedDiagonals) {
   EXPECT_DOUBLE_EQ(V(3, 3), kMeasurementStdFloor * kMeasurementStdFloor);  // the floor for a noise of 0
 }
 
-TEST(Kalman, GainEqualsAnIndependentIterationOfTheFilterRiccatiEquation) {
-  const PaperNoise n;
-  const model::DiscreteModel m = hover_model();
-  const ObserverDesign d = design_kalman(m, n.W, n.V);
+/// The steady Kalman design of m with the paper's noise against an independent iteration of
+/// the filter Riccati equation (nx + 3 states, nx measurements).
+template <int NX>
+void expect_filter_riccati_fixed_point(const model::BasicDiscreteModel<NX>& m) {
+  QUADMPC_MODEL_TYPES(NX);
+  using W_t = ProcessCovarianceN<NX>;
+  using V_t = MeasurementCovarianceN<NX>;
+  const PaperNoise<NX> n;
+  const W_t& W = n.W;
+  const V_t& V = n.V;
+  const BasicObserverDesign<NX> d = design_kalman(m, W, V);
   ASSERT_TRUE(d.ok) << d.error;
-  const AugmentedModel a = augment(m);
+  const BasicAugmentedModel<NX> a = augment(m);
   // P_{k+1} = A P A' - A P C' (C P C' + V)^-1 C P A' + W from P_0 = W, to a fixed point.
-  ProcessCovariance P = n.W;
+  W_t P = W;
   for (int it = 0; it < 200000; ++it) {
-    const MeasurementCovariance S = a.C * P * a.C.transpose() + n.V;
-    const ProcessCovariance next =
-        a.A * P * a.A.transpose() - a.A * P * a.C.transpose() * S.ldlt().solve(a.C * P * a.A.transpose()) + n.W;
+    const V_t S = a.C * P * a.C.transpose() + V;
+    const W_t next = a.A * P * a.A.transpose() - a.A * P * a.C.transpose() * S.ldlt().solve(a.C * P * a.A.transpose()) + W;
     const double change = (next - P).cwiseAbs().maxCoeff();
     P = 0.5 * (next + next.transpose());
     if (change < 1e-16 * std::max(1.0, P.cwiseAbs().maxCoeff())) break;
   }
-  const MeasurementCovariance S = a.C * P * a.C.transpose() + n.V;
+  const V_t S = a.C * P * a.C.transpose() + V;
   const ObserverGainMatrix L = a.A * P * a.C.transpose() * S.inverse();
   EXPECT_LT((d.error_covariance - P).cwiseAbs().maxCoeff(), 1e-9 * P.cwiseAbs().maxCoeff());
   EXPECT_LT((d.L - L).cwiseAbs().maxCoeff(), 1e-7 * L.cwiseAbs().maxCoeff());
@@ -64,8 +75,16 @@ TEST(Kalman, GainEqualsAnIndependentIterationOfTheFilterRiccatiEquation) {
   for (const auto& z : d.achieved) EXPECT_LT(std::abs(z), 1.0);
 }
 
+TEST(Kalman, GainEqualsAnIndependentIterationOfTheFilterRiccatiEquation) {
+  expect_filter_riccati_fixed_point(hover_model());
+}
+
+TEST(Kalman, FullModelGainEqualsAnIndependentIterationOfTheFilterRiccatiEquation) {
+  expect_filter_riccati_fixed_point(full_hover_model());  // 15 states, 12 measurements
+}
+
 TEST(Kalman, ErrorCovarianceMatchesALongRolloutOfTheLinearModel) {
-  const PaperNoise n;
+  const PaperNoise<> n;
   const model::DiscreteModel m = hover_model();
   const ObserverDesign d = design_kalman(m, n.W, n.V);
   ASSERT_TRUE(d.ok) << d.error;
@@ -105,7 +124,7 @@ TEST(Kalman, ErrorCovarianceMatchesALongRolloutOfTheLinearModel) {
 }
 
 TEST(Kalman, TimeVaryingGainConvergesToTheSteadyStateOne) {
-  const PaperNoise n;
+  const PaperNoise<> n;
   const model::DiscreteModel m = hover_model();
   const ObserverDesign d = design_kalman(m, n.W, n.V);
   ASSERT_TRUE(d.ok) << d.error;
@@ -127,7 +146,7 @@ TEST(Kalman, TimeVaryingFilterErrorHasItsCovarianceFromTheFirstStep) {
   // Many short rollouts of the linear model from a start drawn from the filter's prior: the
   // truth z0 ~ N(0, diag(1 x 10, sigma_d^2 x 3)), y0 = C z0 + v0, so the error of z_hat0 = [y0; 0]
   // is N(0, P0); after 1 and after 15 steps the sample covariance of the error must match P_k.
-  const PaperNoise n;
+  const PaperNoise<> n;
   const AugmentedModel a = augment(hover_model());
   constexpr double kWindStd = 0.5;
   const ProcessCovariance w_std = n.W.diagonal().cwiseSqrt().asDiagonal();

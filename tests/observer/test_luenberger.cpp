@@ -14,6 +14,29 @@ model::DiscreteModel paper_model(Discretization method) {
   const auto prm = plant::QuadrotorParams::from(VehicleParams{}, 9.81);
   return model::discretize(model::linearize_at_hover(prm), 0.1, method);
 }
+/// The 12-state model at hover with yaw 0.7 rad.
+model::BasicDiscreteModel<kFullStates> full_model(Discretization method) {
+  const auto prm = plant::QuadrotorParams::from(VehicleParams{}, 9.81);
+  return model::discretize(model::linearize_full_at_hover(prm, 0.7), 0.1, method);
+}
+
+/// The design of m from the 13 configured eigenvalues, by `method`, places `expected` (all
+/// nx + 3 of them): checked on the spectrum of A_aug - L C_aug computed here.
+template <int NX>
+void expect_placed(const model::BasicDiscreteModel<NX>& m, ObserverDesignMethod method,
+                   const std::vector<std::complex<double>>& expected) {
+  QUADMPC_MODEL_TYPES(NX);
+  const auto d = observer::design_observer(m, kPaperEigenvalues, method);
+  ASSERT_TRUE(d.ok) << d.error;
+  EXPECT_EQ(d.observability_rank, NX);
+  EXPECT_EQ(d.hautus_rank, kAugmented);
+  const auto a = observer::augment(m);
+  const AugmentedMatrix Acl = a.A - d.L * a.C;
+  Eigen::EigenSolver<AugmentedMatrix> es(Acl);
+  std::vector<std::complex<double>> got(es.eigenvalues().data(), es.eigenvalues().data() + kAugmented);
+  ASSERT_EQ(expected.size(), got.size());
+  EXPECT_LT(design::match_eigenvalues(expected, got, nullptr), 1e-4);
+}
 }  // namespace
 
 TEST(Observer, AugmentedModelHasConstantDisturbance) {
@@ -25,18 +48,17 @@ TEST(Observer, AugmentedModelHasConstantDisturbance) {
 }
 
 TEST(Observer, PlacesThePaperEigenvaluesForBothDiscretizations) {
+  for (auto method : {Discretization::kEuler, Discretization::kZoh})
+    expect_placed(paper_model(method), ObserverDesignMethod::kPlace, kPaperEigenvalues);
+}
+
+TEST(Observer, FullModelPlacesTheFifteenEigenvaluesWithBothDesigns) {
+  // docs/model.md: the 13 configured ones, then 0.3 and 0.6 for psi and r.
+  std::vector<std::complex<double>> fifteen = kPaperEigenvalues;
+  fifteen.insert(fifteen.end(), {0.3, 0.6});
   for (auto method : {Discretization::kEuler, Discretization::kZoh}) {
-    const auto m = paper_model(method);
-    const auto d = observer::design_observer(m, kPaperEigenvalues);
-    ASSERT_TRUE(d.ok) << d.error;
-    EXPECT_EQ(d.observability_rank, 10);
-    EXPECT_EQ(d.hautus_rank, 13);
-    // Independent check of the achieved spectrum of A_aug - L C_aug.
-    const auto a = observer::augment(m);
-    const AugmentedMatrix Acl = a.A - d.L * a.C;
-    Eigen::EigenSolver<AugmentedMatrix> es(Acl);
-    std::vector<std::complex<double>> got(es.eigenvalues().data(), es.eigenvalues().data() + kAugmented);
-    EXPECT_LT(design::match_eigenvalues(kPaperEigenvalues, got, nullptr), 1e-4);
+    for (auto design : {ObserverDesignMethod::kPlace, ObserverDesignMethod::kDecoupled})
+      expect_placed(full_model(method), design, fifteen);
   }
 }
 

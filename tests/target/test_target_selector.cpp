@@ -14,35 +14,58 @@
 namespace quadmpc::target {
 namespace {
 
-constexpr double kMass = 0.468, kArm = 0.225, kIxx = 4.856e-3, kIyy = 4.856e-3;
+constexpr double kMass = 0.468, kArm = 0.225, kIxx = 4.856e-3, kIyy = 4.856e-3, kIzz = 8.801e-3;
+constexpr double kKappa = 0.0383;  // yaw moment coefficient [m]
 constexpr double kG = 9.81, kDt = 0.1, kMaxTilt = 0.5;
 namespace si = state_index;
 
-// Continuous hover Jacobians (docs/model.md).
-void hover_jacobians(StateMatrix& Ac, InputMatrix& Bc) {
+// Continuous hover Jacobians at the yaw `yaw` [rad] (docs/model.md; the paper model has yaw 0):
+// the tilts accelerate along the yawed body axes, and the full model adds psidot = r and
+// rdot = kappa (F1 - F2 + F3 - F4) / Izz.
+template <int NX>
+void hover_jacobians(StateMatrixN<NX>& Ac, InputMatrixN<NX>& Bc, double yaw = 0.0) {
   Ac.setZero();
   Bc.setZero();
   Ac(si::kX, si::kVx) = Ac(si::kY, si::kVy) = Ac(si::kZ, si::kVz) = 1.0;
-  Ac(si::kVx, si::kTheta) = kG;
-  Ac(si::kVy, si::kPhi) = -kG;
+  Ac(si::kVx, si::kTheta) = kG * std::cos(yaw);
+  Ac(si::kVx, si::kPhi) = kG * std::sin(yaw);
+  Ac(si::kVy, si::kTheta) = kG * std::sin(yaw);
+  Ac(si::kVy, si::kPhi) = -kG * std::cos(yaw);
   Ac(si::kPhi, si::kPhiDot) = Ac(si::kTheta, si::kThetaDot) = 1.0;
   Bc.row(si::kVz).setConstant(1.0 / kMass);
   Bc(si::kPhiDot, 1) = kArm / kIxx;
   Bc(si::kPhiDot, 3) = -kArm / kIxx;
   Bc(si::kThetaDot, 2) = kArm / kIyy;
   Bc(si::kThetaDot, 0) = -kArm / kIyy;
+  if constexpr (NX == kFullStates) {
+    Ac(si::kPsi, si::kR) = 1.0;
+    Bc.row(si::kR) << kKappa / kIzz, -kKappa / kIzz, kKappa / kIzz, -kKappa / kIzz;
+  }
 }
 
-DisturbanceMatrix continuous_bd() {
-  DisturbanceMatrix Bd = DisturbanceMatrix::Zero();
-  Bd.middleRows<3>(si::kVx).setIdentity();
+template <int NX = kStates>
+DisturbanceMatrixN<NX> continuous_bd() {
+  DisturbanceMatrixN<NX> Bd = DisturbanceMatrixN<NX>::Zero();
+  Bd.template middleRows<3>(si::kVx).setIdentity();
   return Bd;
+}
+
+/// The full model's Euler discretization at the yaw `yaw` [rad].
+BasicSteadyStateModel<kFullStates> full_euler_model(double yaw) {
+  StateMatrixN<kFullStates> Ac;
+  InputMatrixN<kFullStates> Bc;
+  hover_jacobians<kFullStates>(Ac, Bc, yaw);
+  BasicSteadyStateModel<kFullStates> model;
+  model.A = StateMatrixN<kFullStates>::Identity() + Ac * kDt;
+  model.B = Bc * kDt;
+  model.Bd = continuous_bd<kFullStates>() * kDt;
+  return model;
 }
 
 SteadyStateModel euler_model() {
   StateMatrix Ac;
   InputMatrix Bc;
-  hover_jacobians(Ac, Bc);
+  hover_jacobians<kStates>(Ac, Bc);
   SteadyStateModel model;
   model.A = StateMatrix::Identity() + Ac * kDt;
   model.B = Bc * kDt;
@@ -57,7 +80,7 @@ SteadyStateModel zoh_model() {
   Eigen::Matrix<double, n, n> M = Eigen::Matrix<double, n, n>::Zero();
   StateMatrix Ac;
   InputMatrix Bc;
-  hover_jacobians(Ac, Bc);
+  hover_jacobians<kStates>(Ac, Bc);
   M.topLeftCorner<kStates, kStates>() = Ac * kDt;
   M.block<kStates, kInputs>(0, kStates) = Bc * kDt;
   M.block<kStates, kDisturbances>(0, kStates + kInputs) = continuous_bd() * kDt;
@@ -89,13 +112,14 @@ Eigen::MatrixXd yaw_row() {
   return E;
 }
 
-void expect_steady_state(const SteadyStateModel& model, const TargetResult& res,
+template <int NX>
+void expect_steady_state(const BasicSteadyStateModel<NX>& model, const BasicTargetResult<NX>& res,
                          const Vector3& r, const DisturbanceVector& d, double tol) {
-  const StateVector residual =
-      (StateMatrix::Identity() - model.A) * res.x_r - model.B * res.u_r - model.Bd * d;
+  const StateVectorN<NX> residual =
+      (StateMatrixN<NX>::Identity() - model.A) * res.x_r - model.B * res.u_r - model.Bd * d;
   EXPECT_LE(residual.cwiseAbs().maxCoeff(), tol);
   EXPECT_LE(res.steady_state_residual, tol);
-  EXPECT_LE((res.x_r.head<3>() - r).cwiseAbs().maxCoeff(), tol);
+  EXPECT_LE((res.x_r.template head<3>() - r).cwiseAbs().maxCoeff(), tol);
 }
 
 void expect_within_bounds(const TargetBounds& b, const TargetResult& res, double tol) {
@@ -214,6 +238,45 @@ TEST_P(TargetSelectorTest, WithoutYawRowInputIsStillMinimal) {
 
 INSTANTIATE_TEST_SUITE_P(EulerAndZoh, TargetSelectorTest, ::testing::Values(false, true),
                          [](const auto& info) { return info.param ? "Zoh" : "Euler"; });
+
+TEST(TargetSelector, FullModelHoldsTheGoalYawWithoutAYawTorqueEquality) {
+  // docs/model.md: the full model's target tracks [position; goal.yaw] and has no yaw-torque
+  // row; nothing in a steady state needs a yaw torque, so the minimal input has none.
+  using FullSelector = BasicTargetSelector<kFullStates>;
+  for (const double yaw : {0.0, 0.7, -2.5}) {  // [rad]
+    SCOPED_TRACE("yaw " + std::to_string(yaw));
+    const auto m = full_euler_model(yaw);
+    BasicTargetBounds<kFullStates> bounds;
+    bounds.x_lb(si::kPhi) = bounds.x_lb(si::kTheta) = -kMaxTilt;
+    bounds.x_ub(si::kPhi) = bounds.x_ub(si::kTheta) = kMaxTilt;
+    bounds.u_lb.setConstant(-kMass * kG / 4.0);
+    bounds.u_ub.setConstant(kMass * kG / 4.0);
+    FullSelector selector;
+    selector.configure(m, bounds, Eigen::MatrixXd(0, kInputs));
+    const Vector3 r(3.0, -2.0, 1.5);
+    // Hover: the target is the goal, level, at rest, with zero input deviation.
+    const auto hover = selector.select(r, DisturbanceVector::Zero(), yaw);
+    ASSERT_EQ(hover.status, TargetStatus::kExact);
+    expect_steady_state(m, hover, r, DisturbanceVector::Zero(), 1e-10);
+    EXPECT_NEAR(hover.x_r(si::kPsi), yaw, 1e-10);
+    EXPECT_LE(hover.x_r.segment<6>(si::kVx).cwiseAbs().maxCoeff(), 1e-10);
+    EXPECT_LE(std::abs(hover.x_r(si::kR)), 1e-10);
+    EXPECT_LE(hover.u_r.cwiseAbs().maxCoeff(), 1e-10);
+    EXPECT_LE(hover.yaw_error, 1e-10);
+    // Under wind: a steady state at the goal and the yaw, the tilt that cancels the wind in
+    // the yawed frame, the vertical force split equally, still no yaw torque.
+    const DisturbanceVector d(1.5, -2.0, -3.0);
+    const auto wind = selector.select(r, d, yaw);
+    ASSERT_EQ(wind.status, TargetStatus::kExact);
+    expect_steady_state(m, wind, r, d, 1e-10);
+    EXPECT_NEAR(wind.x_r(si::kPsi), yaw, 1e-10);
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    EXPECT_NEAR(kG * (c * wind.x_r(si::kTheta) + s * wind.x_r(si::kPhi)), -d.x(), 1e-9);
+    EXPECT_NEAR(kG * (s * wind.x_r(si::kTheta) - c * wind.x_r(si::kPhi)), -d.y(), 1e-9);
+    for (int i = 0; i < kInputs; ++i) EXPECT_NEAR(wind.u_r(i), -kMass * d.z() / 4.0, 1e-9);
+    EXPECT_NEAR(wind.u_r(0) - wind.u_r(1) + wind.u_r(2) - wind.u_r(3), 0.0, 1e-10);  // yaw torque
+  }
+}
 
 TEST(TargetSelector, UnboundedVerticalWindSaturatesRotors) {
   const SteadyStateModel m = euler_model();
