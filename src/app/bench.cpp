@@ -62,10 +62,11 @@ struct Timed {
   solvers::SolveResult result;
 };
 
-Timed time_solve(solvers::QpSolver& solver, const sim::RecordedQp& rec, ocp::OcpSolution& sol,
-                 int repeats) {
+template <int NX>
+Timed time_solve(solvers::BasicQpSolver<NX>& solver, const sim::BasicRecordedQp<NX>& rec,
+                 ocp::BasicOcpSolution<NX>& sol, int repeats) {
   Timed out;
-  const ocp::OcpSolution* ws = rec.warm_start ? &*rec.warm_start : nullptr;
+  const ocp::BasicOcpSolution<NX>* ws = rec.warm_start ? &*rec.warm_start : nullptr;
   out.us = median_us(repeats, [&] { out.result = solver.solve(rec.qp, ws, sol); });
   return out;
 }
@@ -79,8 +80,7 @@ EndToEnd end_to_end(const Scenario& base, SolverKind kind, int repeats) {
   std::vector<double> wall, loop;
   for (int i = 0; i < repeats; ++i) {
     const auto a = Clock::now();
-    const sim::ControllerDesign design = sim::design_controller(s);
-    const sim::RunResult r = sim::run_closed_loop(s, design);
+    const sim::RunResult r = sim::run_scenario(s);  // design and flight
     wall.push_back(elapsed_us(a) * 1e-6);
     loop.push_back(r.summary.wall_time_s);
     e.steps = r.summary.steps;
@@ -101,7 +101,8 @@ std::string fmt(const char* f, double v) {
 
 }  // namespace
 
-InputVector UnconstrainedRiccati::solve(const ocp::OcpQp& qp) {
+template <int NX>
+InputVector BasicUnconstrainedRiccati<NX>::solve(const ocp::BasicOcpQp<NX>& qp) {
   const int N = qp.horizon;
   const auto n1 = static_cast<std::size_t>(N + 1);
   if (P_.size() < n1) {
@@ -115,7 +116,7 @@ InputVector UnconstrainedRiccati::solve(const ocp::OcpQp& qp) {
   p_[static_cast<std::size_t>(N)] = qp.stages[static_cast<std::size_t>(N)].q;
   for (int k = N - 1; k >= 0; --k) {
     const auto kk = static_cast<std::size_t>(k);
-    const ocp::Stage& st = qp.stages[kk];
+    const auto& st = qp.stages[kk];
     const StateMatrix& Pn = P_[kk + 1];
     StateVector v = p_[kk + 1];
     v.noalias() += Pn.lazyProduct(st.b);
@@ -144,7 +145,7 @@ InputVector UnconstrainedRiccati::solve(const ocp::OcpQp& qp) {
   InputVector u0 = InputVector::Zero();
   for (int k = 0; k < N; ++k) {
     const auto kk = static_cast<std::size_t>(k);
-    const ocp::Stage& st = qp.stages[kk];
+    const auto& st = qp.stages[kk];
     InputVector u = k_[kk];
     u.noalias() += K_[kk].lazyProduct(x);
     if (k == 0) u0 = u;
@@ -155,6 +156,66 @@ InputVector UnconstrainedRiccati::solve(const ocp::OcpQp& qp) {
   }
   return u0;
 }
+
+template class BasicUnconstrainedRiccati<kPaperStates>;
+template class BasicUnconstrainedRiccati<kFullStates>;
+
+namespace {
+
+/// Records o.qps QPs of sN (horizon N in both stages) with its NX-state design and times the
+/// backends and the floor on them.
+template <int NX>
+HorizonBench bench_horizon(const Scenario& sN, int N, const BenchOptions& o, const solvers::SolverSettings& settings,
+                           const std::function<void(const std::string&)>& say) {
+  const std::vector<sim::BasicRecordedQp<NX>> qps = sim::record_qps(sN, sim::design_controller<NX>(sN), o.qps);
+  HorizonBench h;
+  h.horizon = N;
+  h.qps = static_cast<int>(qps.size());
+  auto ipopt = solvers::make_solver<NX>(SolverKind::kIpopt, settings);
+  auto riccati = solvers::make_solver<NX>(SolverKind::kRiccati, settings);
+  BasicUnconstrainedRiccati<NX> floor;
+  std::vector<double> t_ipopt, t_riccati, t_floor;
+  double it_i = 0.0, it_r = 0.0;
+  ocp::BasicOcpSolution<NX> sol_i, sol_r;
+  say("timing Ipopt, riccati and the floor on them");
+  for (const auto& rec : qps) {
+    const Timed ti = time_solve(*ipopt, rec, sol_i, o.ipopt_repeats);
+    const Timed tr = time_solve(*riccati, rec, sol_r, o.repeats);
+    volatile double sink = 0.0;  // keeps the floor's result alive
+    const double tf = median_us(o.repeats, [&] { sink = sink + floor.solve(rec.qp)(0); });
+    t_ipopt.push_back(ti.us);
+    t_riccati.push_back(tr.us);
+    t_floor.push_back(tf);
+    it_i += ti.result.iterations;
+    it_r += tr.result.iterations;
+    h.solved_ipopt += ti.result.ok();
+    h.solved_riccati += tr.result.ok();
+    if (ti.result.ok() && tr.result.ok()) {
+      const double d = (sol_r.u[0] - sol_i.u[0]).template lpNorm<Eigen::Infinity>() /
+                       std::max(1.0, sol_i.u[0].template lpNorm<Eigen::Infinity>());
+      h.max_u0_difference = std::max(h.max_u0_difference, d);
+      h.u0_agree += d <= kU0RelativeTolerance;
+    }
+  }
+  const double n = std::max<double>(1.0, static_cast<double>(qps.size()));
+  h.mean_iterations_ipopt = it_i / n;
+  h.mean_iterations_riccati = it_r / n;
+  h.ipopt = stats(t_ipopt);
+  h.riccati = stats(t_riccati);
+  h.floor = stats(t_floor);
+  std::vector<double> ratios;
+  for (std::size_t i = 0; i < t_ipopt.size(); ++i) {
+    if (t_riccati[i] > 0.0) ratios.push_back(t_ipopt[i] / t_riccati[i]);
+  }
+  if (!ratios.empty()) {
+    h.ratio_per_qp_median = median(ratios);
+    h.ratio_per_qp_p5 = percentile(ratios, 0.05);
+    h.ratio_per_qp_min = *std::min_element(ratios.begin(), ratios.end());
+  }
+  return h;
+}
+
+}  // namespace
 
 BenchReport run_bench(const Scenario& s, const BenchOptions& o,
                       const std::function<void(const std::string&)>& progress) {
@@ -169,54 +230,9 @@ BenchReport run_bench(const Scenario& s, const BenchOptions& o,
     const Scenario sN = with_horizon(s, N);
     say("recording " + std::to_string(o.qps) + " QPs at N = " + std::to_string(N) + " (" +
         backend_name(sN.controller.solver) + " in the loop)");
-    const sim::ControllerDesign design = sim::design_controller(sN);
-    const std::vector<sim::RecordedQp> qps = sim::record_qps(sN, design, o.qps);
-
-    HorizonBench h;
-    h.horizon = N;
-    h.qps = static_cast<int>(qps.size());
-    auto ipopt = solvers::make_solver(SolverKind::kIpopt, settings);
-    auto riccati = solvers::make_solver(SolverKind::kRiccati, settings);
-    UnconstrainedRiccati floor;
-    std::vector<double> t_ipopt, t_riccati, t_floor;
-    double it_i = 0.0, it_r = 0.0;
-    ocp::OcpSolution sol_i, sol_r;
-    say("timing Ipopt, riccati and the floor on them");
-    for (const auto& rec : qps) {
-      const Timed ti = time_solve(*ipopt, rec, sol_i, o.ipopt_repeats);
-      const Timed tr = time_solve(*riccati, rec, sol_r, o.repeats);
-      volatile double sink = 0.0;  // keeps the floor's result alive
-      const double tf = median_us(o.repeats, [&] { sink = sink + floor.solve(rec.qp)(0); });
-      t_ipopt.push_back(ti.us);
-      t_riccati.push_back(tr.us);
-      t_floor.push_back(tf);
-      it_i += ti.result.iterations;
-      it_r += tr.result.iterations;
-      h.solved_ipopt += ti.result.ok();
-      h.solved_riccati += tr.result.ok();
-      if (ti.result.ok() && tr.result.ok()) {
-        const double d = (sol_r.u[0] - sol_i.u[0]).lpNorm<Eigen::Infinity>() /
-                         std::max(1.0, sol_i.u[0].lpNorm<Eigen::Infinity>());
-        h.max_u0_difference = std::max(h.max_u0_difference, d);
-        h.u0_agree += d <= kU0RelativeTolerance;
-      }
-    }
-    const double n = std::max<double>(1.0, static_cast<double>(qps.size()));
-    h.mean_iterations_ipopt = it_i / n;
-    h.mean_iterations_riccati = it_r / n;
-    h.ipopt = stats(t_ipopt);
-    h.riccati = stats(t_riccati);
-    h.floor = stats(t_floor);
-    std::vector<double> ratios;
-    for (std::size_t i = 0; i < t_ipopt.size(); ++i) {
-      if (t_riccati[i] > 0.0) ratios.push_back(t_ipopt[i] / t_riccati[i]);
-    }
-    if (!ratios.empty()) {
-      h.ratio_per_qp_median = median(ratios);
-      h.ratio_per_qp_p5 = percentile(ratios, 0.05);
-      h.ratio_per_qp_min = *std::min_element(ratios.begin(), ratios.end());
-    }
-    report.horizons.push_back(h);
+    report.horizons.push_back(sim::visit_model(sN.controller.model, [&](auto nx) {
+      return bench_horizon<nx()>(sN, N, o, settings, say);
+    }));
   }
   say("whole scenario end to end with each backend");
   report.end_to_end.push_back(end_to_end(s, SolverKind::kIpopt, o.ipopt_end_to_end_repeats));

@@ -177,6 +177,14 @@ TEST(Cli, BenchPrintsFiguresForEveryBackendAndRejectsBadInput) {
   EXPECT_EQ(j["end_to_end"][0]["backend"], "ipopt");
   EXPECT_EQ(j["end_to_end"][1]["backend"], "riccati");
   EXPECT_EQ(j["end_to_end"][1]["steps"], 30);
+  // The full model's QPs (12 states) are recorded with its own design and solved by both.
+  const Result f = run("bench --set controller.model=full --set duration=3 --horizons 5 --qps 5 --repeats 1 "
+                       "--ipopt-repeats 1 --runs 1 --ipopt-runs 1 --json --quiet");
+  ASSERT_EQ(f.status, 0) << f.err;
+  const auto fj = nlohmann::json::parse(f.out);
+  const auto& fh = fj["horizons"][0];
+  EXPECT_EQ(fh["qps"], 5);
+  EXPECT_EQ(fh["u0_agree"], 5);
   // The text form names every figure the issue asks for.
   const Result t = run("bench --set duration=2 --horizons 5 --qps 2 --repeats 1 --ipopt-repeats 1 --runs 1 --ipopt-runs 1");
   ASSERT_EQ(t.status, 0) << t.err;

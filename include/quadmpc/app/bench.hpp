@@ -61,10 +61,12 @@ struct BenchReport {
 
 /// One unconstrained finite-horizon Riccati solve (backward pass with the affine terms, forward
 /// rollout) on a QP's A, B, b, Q, q, R, r: the floor the structured backend is measured
-/// against. Workspace allocated once per horizon; returns u_0.
-class UnconstrainedRiccati {
+/// against. Workspace allocated once per horizon; returns u_0. NX: the model's state count.
+template <int NX>
+class BasicUnconstrainedRiccati {
  public:
-  InputVector solve(const ocp::OcpQp& qp);
+  QUADMPC_MODEL_TYPES(NX);
+  InputVector solve(const ocp::BasicOcpQp<NX>& qp);
 
  private:
   std::vector<StateMatrix> P_;
@@ -72,8 +74,9 @@ class UnconstrainedRiccati {
   std::vector<GainMatrix> K_;
   std::vector<InputVector> k_;
 };
+using UnconstrainedRiccati = BasicUnconstrainedRiccati<kStates>;
 
-/// Runs the benchmark on scenario s. progress (may be empty) gets one line per phase.
+/// Runs the benchmark on scenario s (with the design of its controller.model). progress (may be empty) gets one line per phase.
 BenchReport run_bench(const Scenario& s, const BenchOptions& options,
                       const std::function<void(const std::string&)>& progress = {});
 
