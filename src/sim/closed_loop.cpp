@@ -26,16 +26,17 @@ constexpr std::uint64_t kFaultStream = 3;
 constexpr std::uint64_t kWindStream = 5;
 constexpr std::uint64_t kRotorStream = 6;
 
-/// The rotor forces [N] for the input deviation u: hover + u, within [0, m g / 2] (the MPC's
+/// The rotor forces [N] for the input deviation u: hover + u, within [0, max_force] (the MPC's
 /// bounds; tilt compensation can push past them, and a rotor cannot).
 template <int NX>
-InputVector rotor_forces(const InputVector& u, double hover, bool tilt_compensation, const StateVectorN<NX>& x_hat) {
+InputVector rotor_forces(const InputVector& u, double hover, double max_force, bool tilt_compensation,
+                         const StateVectorN<NX>& x_hat) {
   double hover_k = hover;
   if (tilt_compensation) {
     const double c = std::cos(x_hat(state_index::kPhi)) * std::cos(x_hat(state_index::kTheta));
     hover_k = hover / std::max(c, 0.5);
   }
-  return (u + InputVector::Constant(hover_k)).cwiseMax(0.0).cwiseMin(2.0 * hover);
+  return (u + InputVector::Constant(hover_k)).cwiseMax(0.0).cwiseMin(max_force);
 }
 
 }  // namespace
@@ -150,7 +151,7 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
     facts.fallback = out.fallback;
     InputVector u = out.u;
     if (!u.allFinite()) u.setZero();  // the controller guarantees finiteness; never trust blindly
-    row.F = rotor_forces<NX>(u, design.params.hover_force(), cfg.tilt_compensation, x_hat);
+    row.F = rotor_forces<NX>(u, design.params.hover_force(), max_force, cfg.tilt_compensation, x_hat);
     row.clearance = obstacles::clearance(s.obstacles, s.vehicle.radius, x.head<2>());
     if (on_step) on_step(row, *controller);
     recorder.record(row, facts);

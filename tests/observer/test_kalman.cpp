@@ -25,7 +25,16 @@ struct PaperNoise {
   KalmanConfig k;
   ProcessCovarianceN<NX> W = process_covariance<NX>(k, 0.1);
   MeasurementCovarianceN<NX> V = measurement_covariance<NX>(0.05, 0.001);
+  /// Their diagonal square roots, which turn unit normal draws into draws of w and v.
+  ProcessCovarianceN<NX> w_std = W.diagonal().cwiseSqrt().asDiagonal();
+  MeasurementCovarianceN<NX> v_std = V.diagonal().cwiseSqrt().asDiagonal();
 };
+
+/// Fills v with independent standard normal draws.
+template <class Vector>
+void draw_normal(Random& rng, Vector& v) {
+  for (int i = 0; i < v.size(); ++i) v(i) = rng.normal();
+}
 
 TEST(Kalman, CovariancesAreTheDocumentedDiagonals) {
   KalmanConfig k;
@@ -93,11 +102,7 @@ TEST(Kalman, ErrorCovarianceMatchesALongRolloutOfTheLinearModel) {
   // The truth: z+ = A z + w, y = C z + v (no input), w ~ N(0, W), v ~ N(0, V); the filter in the
   // loop's current-estimate form.
   Random rng(2024);
-  const ProcessCovariance w_std = n.W.diagonal().cwiseSqrt().asDiagonal();
-  const MeasurementCovariance v_std = n.V.diagonal().cwiseSqrt().asDiagonal();
-  auto draw = [&rng](auto& v) {
-    for (int i = 0; i < v.size(); ++i) v(i) = rng.normal();
-  };
+  auto draw = [&rng](auto& v) { draw_normal(rng, v); };
   AugmentedVector z = AugmentedVector::Zero(), w;
   StateVector v;
   LuenbergerObserver filter(a, d.L);
@@ -105,7 +110,7 @@ TEST(Kalman, ErrorCovarianceMatchesALongRolloutOfTheLinearModel) {
   ProcessCovariance sum = ProcessCovariance::Zero();
   for (int k = 0; k < kBurnIn + kSteps; ++k) {
     draw(v);
-    const StateVector y = a.C * z + v_std * v;
+    const StateVector y = a.C * z + n.v_std * v;
     if (k == 0) filter.reset(y);
     else filter.update(InputVector::Zero(), y);
     if (k >= kBurnIn) {
@@ -113,7 +118,7 @@ TEST(Kalman, ErrorCovarianceMatchesALongRolloutOfTheLinearModel) {
       sum += e * e.transpose();
     }
     draw(w);
-    z = a.A * z + w_std * w;
+    z = a.A * z + n.w_std * w;
   }
   const ProcessCovariance sampled = sum / kSteps;
   for (int i = 0; i < kAugmented; ++i)
@@ -149,12 +154,8 @@ TEST(Kalman, TimeVaryingFilterErrorHasItsCovarianceFromTheFirstStep) {
   const PaperNoise<> n;
   const AugmentedModel a = augment(hover_model());
   constexpr double kWindStd = 0.5;
-  const ProcessCovariance w_std = n.W.diagonal().cwiseSqrt().asDiagonal();
-  const MeasurementCovariance v_std = n.V.diagonal().cwiseSqrt().asDiagonal();
   Random rng(77);
-  auto draw = [&rng](auto& v) {
-    for (int i = 0; i < v.size(); ++i) v(i) = rng.normal();
-  };
+  auto draw = [&rng](auto& v) { draw_normal(rng, v); };
   constexpr int kRuns = 4000;
   constexpr std::array<int, 2> kChecked{1, 15};
   std::array<ProcessCovariance, 2> sum{ProcessCovariance::Zero(), ProcessCovariance::Zero()};
@@ -166,12 +167,12 @@ TEST(Kalman, TimeVaryingFilterErrorHasItsCovarianceFromTheFirstStep) {
     draw(z);
     z.tail<3>() *= kWindStd;
     draw(v);
-    filter.reset(a.C * z + v_std * v);
+    filter.reset(a.C * z + n.v_std * v);
     for (int k = 1; k <= kChecked.back(); ++k) {
       draw(w);
-      z = a.A * z + w_std * w;
+      z = a.A * z + n.w_std * w;
       draw(v);
-      filter.update(InputVector::Zero(), a.C * z + v_std * v);
+      filter.update(InputVector::Zero(), a.C * z + n.v_std * v);
       for (std::size_t c = 0; c < kChecked.size(); ++c)
         if (k == kChecked[c]) {
           AugmentedVector e;
