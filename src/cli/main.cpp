@@ -371,6 +371,12 @@ int main(int argc, char** argv) {
   bench->add_option("--ipopt-runs", bench_opts.bench.ipopt_end_to_end_repeats,
                     "whole-scenario runs with Ipopt, median kept (default 3)")
       ->check(CLI::PositiveNumber);
+  bench->add_flag("--cold", bench_opts.bench.cold,
+                  "also solve every recorded QP from a cold start (no warm start) with riccati: iterations, "
+                  "times and what did not solve, beside the warm-started figures");
+  bench->add_option("--slowest", bench_opts.bench.slowest,
+                    "slowest recorded QPs listed per horizon (default 5; the JSON has every QP)")
+      ->check(CLI::NonNegativeNumber);
   bench->add_flag("--json", bench_opts.json, "one JSON object on stdout");
   bench->add_flag("--quiet", bench_opts.quiet, "no progress lines on stderr");
 

@@ -21,12 +21,16 @@ std::vector<BasicRecordedQp<NX>> record_qps(const Scenario& s, const BasicContro
   std::vector<BasicRecordedQp<NX>> out;
   out.reserve(wanted.size());
   std::size_t next = 0;
-  int k = 0;
+  int k = 0, previous_stage = 1;
   run_closed_loop(s, design, [&](const LogRow& row, const mpc::BasicController<NX>& c) {
+    const bool stage_switch = row.stage == 2 && previous_stage != 2;
+    previous_stage = row.stage;
     if (next < wanted.size() && wanted[next] == k && c.last_qp() != nullptr) {
       BasicRecordedQp<NX> r;
       r.step = k;
       r.stage = row.stage;
+      r.stage_switch = stage_switch;
+      r.terminal_relaxed = row.terminal_relaxed;
       r.qp = *c.last_qp();
       // A relaxed terminal set was solved again from cold: no warm start for that problem.
       if (!row.terminal_relaxed && c.last_qp_warm_start() != nullptr) r.warm_start = *c.last_qp_warm_start();

@@ -177,6 +177,34 @@ TEST(Cli, BenchPrintsFiguresForEveryBackendAndRejectsBadInput) {
   EXPECT_EQ(j["end_to_end"][0]["backend"], "ipopt");
   EXPECT_EQ(j["end_to_end"][1]["backend"], "riccati");
   EXPECT_EQ(j["end_to_end"][1]["steps"], 30);
+  // Without --cold: no cold figures; every QP listed with its event and warm solve; the closed
+  // loop's steps timed (a 3 s flight at dt 0.1 s: 30 solves).
+  EXPECT_FALSE(h.contains("riccati_cold"));
+  ASSERT_EQ(h["per_qp"].size(), 5u);
+  EXPECT_EQ(h["per_qp"][0]["step"], 0);
+  EXPECT_EQ(h["per_qp"][0]["event"], "first step");
+  EXPECT_EQ(h["per_qp"][0]["active_set_changes"], -1);  // no warm start at step 0
+  for (const auto& q : h["per_qp"]) EXPECT_EQ(q["warm_status"], "solved");
+  EXPECT_EQ(h["closed_loop"]["steps"], 30);
+  EXPECT_GT(h["closed_loop"]["median_ms"].get<double>(), 0.0);
+  EXPECT_GE(h["closed_loop"]["max_ms"].get<double>(), h["closed_loop"]["p95_ms"].get<double>());
+  EXPECT_EQ(h["closed_loop"]["iteration_limit"], 0);
+  EXPECT_EQ(h["iterations_riccati"]["max"].get<int>(), [&] {
+    int m = 0;
+    for (const auto& q : h["per_qp"]) m = std::max(m, q["warm_iterations"].get<int>());
+    return m;
+  }());
+  // --cold: every QP also solved from a cold start, and the step-0 QP (cold in the loop as well)
+  // takes the same iterations either way.
+  const Result c = run("bench --set duration=3 --horizons 5 --qps 5 --repeats 1 --ipopt-repeats 1 --runs 1 "
+                       "--ipopt-runs 1 --cold --json --quiet");
+  ASSERT_EQ(c.status, 0) << c.err;
+  const auto cj = nlohmann::json::parse(c.out);
+  const auto& ch = cj["horizons"][0];
+  EXPECT_EQ(ch["solved_riccati_cold"], 5);
+  EXPECT_GT(ch["riccati_cold"]["median_us"].get<double>(), 0.0);
+  for (const auto& q : ch["per_qp"]) EXPECT_EQ(q["cold_status"], "solved");
+  EXPECT_EQ(ch["per_qp"][0]["cold_iterations"], ch["per_qp"][0]["warm_iterations"]);
   // The full model's QPs (12 states) are recorded with its own design and solved by both.
   const Result f = run("bench --set controller.model=full --set duration=3 --horizons 5 --qps 5 --repeats 1 "
                        "--ipopt-repeats 1 --runs 1 --ipopt-runs 1 --json --quiet");
@@ -189,7 +217,8 @@ TEST(Cli, BenchPrintsFiguresForEveryBackendAndRejectsBadInput) {
   const Result t = run("bench --set duration=2 --horizons 5 --qps 2 --repeats 1 --ipopt-repeats 1 --runs 1 --ipopt-runs 1");
   ASSERT_EQ(t.status, 0) << t.err;
   for (const char* s : {"median", "p95", "ipopt", "riccati", "floor", "ratio ipopt/riccati", "riccati/floor", "per-QP ratio",
-                        "whole scenario"})
+                        "warm-started as in the loop", "not solved", "by event", "slowest (warm)",
+                        "closed loop, second run", "first step", "whole scenario"})
     EXPECT_NE(t.out.find(s), std::string::npos) << s;
   EXPECT_NE(t.err.find("bench: recording"), std::string::npos);  // progress on stderr
   // Bad input: one line, exit 2, before anything is timed.

@@ -9,9 +9,14 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include <Eigen/Cholesky>
 
+#include "quadmpc/scenario/loader.hpp"
+#include "quadmpc/sim/controller_design.hpp"
+#include "quadmpc/sim/record_qps.hpp"
 #include "quadmpc/solvers/qp_solver.hpp"
 #include "quadmpc/solvers/riccati_solver.hpp"
 #include "solvers/kkt_expect.hpp"
@@ -417,6 +422,77 @@ TEST(Riccati, IndefiniteDataIsANumericalError) {
   qp.stages[2].E.row(1) << 1, -1, 1, -1;
   const SolveResult r = solver->solve(qp, nullptr, sol);
   EXPECT_EQ(r.status, SolveStatus::kNumericalError) << r.detail;
+}
+
+// ----------------------------------------------------------------------------------------
+// Warm starts that do not fit the new problem (issue "The solver's worst case").
+
+TEST(RiccatiWarmStart, AStartThatDoesNotFitIsDroppedForTheColdStart) {
+  // The paper forest at N = 100: the halfplanes of far stages move from step to step, and some
+  // shifted plans violate them (in the first 8 s: steps 2, 5, 10, 11, 12 and 20 more). Each warm
+  // solve either keeps the start (the same solve as with warm_restart_mu = 0, to the bit) or
+  // drops it before any Newton step (the cold solve); dropping must happen, and
+  // where it does the kept start would have cost more iterations than the cold one.
+  Scenario s = load_scenario_file(std::string(QUADMPC_SOURCE_DIR) + "/scenarios/paper.yaml", {});
+  s.controller.stage1_horizon = s.controller.stage2_horizon = 100;
+  s.duration = 8.0;
+  const auto qps = sim::record_qps(s, sim::design_controller<kPaperStates>(s), 1000);
+  RiccatiOptions keep;
+  keep.warm_restart_mu = 0.0;
+  auto solver = make_riccati_solver(SolverSettings{});
+  auto keeping = make_riccati_solver(SolverSettings{}, keep);
+  // Equal plans: to the bit for a kept start; a dropped one replays the cold path after its own
+  // residual pass, which leaves the cold solve's rounding (measured within 4e-14 in u).
+  const auto same = [](const ocp::OcpSolution& a, const ocp::OcpSolution& b, double tol) {
+    for (std::size_t k = 0; k < a.u.size(); ++k)
+      if ((a.u[k] - b.u[k]).lpNorm<Eigen::Infinity>() > tol) return false;
+    return true;
+  };
+  int dropped = 0, kept_total = 0, cold_total = 0;
+  ocp::OcpSolution warm_sol, kept_sol, cold_sol;
+  for (const auto& rec : qps) {
+    if (!rec.warm_start) continue;
+    const SolveResult warm = solver->solve(rec.qp, &*rec.warm_start, warm_sol);
+    const SolveResult kept = keeping->solve(rec.qp, &*rec.warm_start, kept_sol);
+    const SolveResult cold = solver->solve(rec.qp, nullptr, cold_sol);
+    ASSERT_TRUE(warm.ok() && kept.ok() && cold.ok()) << "step " << rec.step;
+    const bool is_kept = warm.iterations == kept.iterations && same(warm_sol, kept_sol, 0.0);
+    const bool is_cold = warm.iterations == cold.iterations && same(warm_sol, cold_sol, 1e-12);
+    EXPECT_TRUE(is_kept || is_cold) << "step " << rec.step << ": warm " << warm.iterations << " iterations, kept "
+                                    << kept.iterations << ", cold " << cold.iterations;
+    if (is_cold && !is_kept) {
+      ++dropped;
+      kept_total += kept.iterations;
+      cold_total += cold.iterations;
+    }
+  }
+  EXPECT_GE(dropped, 3);
+  EXPECT_GT(kept_total, cold_total);
+  std::printf("  paper forest, N = 100, 80 steps: %d warm starts dropped; kept they would take %d iterations, "
+              "cold took %d\n", dropped, kept_total, cold_total);
+}
+
+TEST(RiccatiWarmStart, NoisyStageTwoNeedsFewIterations) {
+  // The shipped noisy climb: sensor noise moves x_0 and the terminal set's centre every step.
+  // Warm-started as in the loop, the stage-2 QPs took a median of 15 iterations when the
+  // terminal slack was floored at the shifted plan's x_N (outside the set), 3 now.
+  const Scenario s = load_scenario_file(std::string(QUADMPC_SOURCE_DIR) + "/scenarios/noisy_climb.yaml", {});
+  const auto qps = sim::record_qps(s, sim::design_controller<kPaperStates>(s), 1000);
+  auto solver = make_riccati_solver(SolverSettings{});
+  std::vector<double> its;
+  ocp::OcpSolution sol;
+  for (const auto& rec : qps) {
+    if (rec.stage != 2 || !rec.warm_start || !rec.qp.terminal.active) continue;
+    const SolveResult r = solver->solve(rec.qp, &*rec.warm_start, sol);
+    ASSERT_TRUE(r.ok()) << "step " << rec.step << ": " << r.detail;
+    its.push_back(r.iterations);
+  }
+  ASSERT_GE(its.size(), 100u);
+  std::sort(its.begin(), its.end());
+  const double median = its[its.size() / 2];
+  EXPECT_LE(median, 4.0);
+  std::printf("  noisy climb: %zu warm stage-2 QPs, median %.0f iterations, max %.0f\n", its.size(), median,
+              its.back());
 }
 
 }  // namespace

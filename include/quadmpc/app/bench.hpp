@@ -23,10 +23,47 @@ struct BenchOptions {
   /// milliseconds, where a pause of the machine moves one of three runs far from the others.
   int end_to_end_repeats = 15;
   int ipopt_end_to_end_repeats = 3;
+  /// Also solve every recorded QP from a cold start (no warm start), riccati (`--cold`).
+  bool cold = false;
+  /// The slowest recorded QPs listed per horizon in the text (all of them are in the JSON).
+  int slowest = 5;
 };
 
 struct TimingStats {
   double median_us = 0.0, p95_us = 0.0, mean_us = 0.0, max_us = 0.0;  ///< over the QPs [us]
+};
+
+/// Median, p95 and largest iteration count over the recorded QPs.
+struct IterationStats {
+  double median = 0.0, p95 = 0.0;
+  int max = 0;
+};
+
+/// One recorded QP as the riccati backend met it: warm-started as in the loop, and (--cold) from
+/// a cold start. event says what the loop was doing at that step (bench.cpp, qp_event).
+struct QpTiming {
+  int step = 0, stage = 1;
+  std::string event;
+  /// Inequalities (bounds, rows, the terminal set) whose activity differs between the warm start
+  /// and the solution (multiplier above 1e-6 in one and not in the other); -1 without a warm start.
+  int active_set_changes = -1;
+  double warm_us = 0.0;
+  int warm_iterations = 0;
+  std::string warm_status;
+  double cold_us = 0.0;  ///< 0 without --cold
+  int cold_iterations = 0;
+  std::string cold_status;
+};
+
+/// The solver's share of every step of one whole closed-loop run at a horizon, timed on a run
+/// after a warm-up run in the same process (so first-touch memory is not counted).
+struct ClosedLoopTail {
+  int steps = 0;
+  double median_ms = 0.0, p95_ms = 0.0, max_ms = 0.0;  ///< solve time per step [ms]
+  int worst_step = 0;
+  double first_step_ms = 0.0;  ///< step 0 (a cold start) [ms]
+  int iteration_limit = 0;     ///< solves that stopped at max_iterations or without progress
+  int failed_solves = 0, fallbacks = 0, terminal_relaxed = 0;
 };
 
 struct HorizonBench {
@@ -40,6 +77,13 @@ struct HorizonBench {
   /// Per QP, Ipopt's time over riccati's (the two timed back to back on the same QP, so a
   /// change of the machine's speed during the bench moves both): median, 5th percentile, least.
   double ratio_per_qp_median = 0.0, ratio_per_qp_p5 = 0.0, ratio_per_qp_min = 0.0;
+  IterationStats iterations_riccati;  ///< warm-started as in the loop
+  bool cold = false;                  ///< the cold fields below were measured
+  TimingStats riccati_cold;
+  IterationStats iterations_riccati_cold;
+  int solved_riccati_cold = 0;
+  std::vector<QpTiming> per_qp;       ///< in step order
+  ClosedLoopTail loop;
 };
 
 struct EndToEnd {
@@ -57,6 +101,7 @@ struct BenchReport {
   std::string scenario;
   std::vector<HorizonBench> horizons;
   std::vector<EndToEnd> end_to_end;  ///< ipopt, then riccati
+  int slowest = 5;                    ///< BenchOptions::slowest, for the text
 };
 
 /// One unconstrained finite-horizon Riccati solve (backward pass with the affine terms, forward

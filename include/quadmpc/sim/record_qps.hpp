@@ -16,6 +16,8 @@ template <int NX>
 struct BasicRecordedQp {
   int step = 0;                              ///< control step k (t = k dt)
   int stage = 1;                             ///< MPC stage (1 or 2)
+  bool stage_switch = false;                 ///< the first stage-2 step
+  bool terminal_relaxed = false;             ///< the terminal set was dropped: qp is the re-solve, cold
   ocp::BasicOcpQp<NX> qp;
   std::optional<ocp::BasicOcpSolution<NX>> warm_start;  ///< what the loop passed to the solver
 };

@@ -45,6 +45,11 @@ struct RiccatiOptions {
   /// (1e-8, 1e-5); (1e-12, 1e-5) left 2 and 4 of them unsolved.
   double warm_slack = 1e-8;
   double warm_mu = 1e-5;
+  /// A warm start whose mean complementarity exceeds warm_restart_mu * warm_mu is dropped for
+  /// the cold start before the first Newton step (0: never). Over the QPs of seven shipped
+  /// scenarios at N = 30 and 100, every warm start that fit had a mean of warm_mu (1e-5) and
+  /// every one above 1e-4 needed 11 to 18 iterations (cold: 5 to 7).
+  double warm_restart_mu = 10.0;
   /// Multipliers beyond divergence_threshold * (1 + gradient scale) with the primal residual
   /// still unconverged are read as infeasibility (diverging dual = Farkas certificate).
   double divergence_threshold = 1e8;

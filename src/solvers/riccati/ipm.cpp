@@ -71,7 +71,7 @@ SolveResult RiccatiIpm::solve(const OcpQp& qp, const OcpSolution* warm_start,
     write_solution(qp, solution);
     return finish(SolveStatus::kNumericalError, "E rank-deficient");
   }
-  const bool use_warm =
+  bool use_warm =
       settings_.warm_start && warm_start != nullptr && warm_start_matches(qp, *warm_start);
   initialize(qp, use_warm ? warm_start : nullptr, /*allow_lqr=*/true);
   // A hard row at k = 0 without input terms only tests the fixed x0.
@@ -100,7 +100,17 @@ SolveResult RiccatiIpm::solve(const OcpQp& qp, const OcpSolution* warm_start,
   double best_merit = std::numeric_limits<double>::infinity();
   for (int it = 0;; ++it) {
     result.iterations = it;
-    const Norms n = compute_residuals(qp);
+    Norms n = compute_residuals(qp);
+    // A warm start whose mean complementarity is far above the warm_mu it was built on does not
+    // fit this problem (rows the shifted plan violates: new halfplanes along a long horizon).
+    // Such starts needed 11 to 18 iterations where the cold start needs 5 to 7, and no start
+    // that fits took more than 1e-5 (docs/speed.md): restart cold, before any Newton step.
+    if (it == 0 && use_warm && options_.warm_restart_mu > 0.0 && num_inequalities_ > 0 &&
+        n.mu > options_.warm_restart_mu * options_.warm_mu) {
+      use_warm = false;
+      initialize(qp, nullptr, /*allow_lqr=*/true);
+      n = compute_residuals(qp);
+    }
     if (!std::isfinite(n.stationarity + n.primal + n.complementarity + n.lam_max)) {
       if (best_iteration < 0) write_solution(qp, solution);
       return finish(SolveStatus::kNumericalError, "NaN in iterate");

@@ -105,11 +105,24 @@ void RiccatiIpm::initialize(const OcpQp& qp, const OcpSolution* ws, bool allow_l
   }
 
   if (terminal_.active) {
-    const StateVector e = stages_[N_].x - qp.terminal.center;
-    const double h = e.dot(qp.terminal.P * e) - qp.terminal.level;
-    terminal_.t = std::max(-h, floor * std::max(qp.terminal.level, 1e-3));
-    terminal_.lam = mu0 / terminal_.t;
-    if (duals && std::isfinite(ws->mu_terminal)) terminal_.lam = std::max(terminal_.lam, ws->mu_terminal);
+    const double level = std::max(qp.terminal.level, 1e-3);
+    if (warm && std::isfinite(ws->mu_terminal)) {
+      // The warm start's terminal pair comes from its own multiplier, not from its primal: under
+      // sensor noise the target (the ellipsoid's centre) and x_0 move from step to step, so the
+      // shifted x_N often lies just outside the set where the solution's x_N lies inside it.
+      // Flooring the slack there (t = warm_slack level, lam = warm_mu / t = 1e5) started the
+      // solve far from any central point: on a noisy climb a median of 15 stage-2 iterations,
+      // against 3 with this pair (docs/speed.md). lam keeps the previous
+      // solution's value (active set: large; inactive: ~0), t puts the pair on the warm start's
+      // central path lam t = warm_mu within (0, level]; h + t = r carries the mismatch.
+      terminal_.lam = std::max(ws->mu_terminal, kTerminalMultiplierFloor);
+      terminal_.t = std::clamp(mu0 / terminal_.lam, floor * level, level);
+    } else {
+      const StateVector e = stages_[N_].x - qp.terminal.center;
+      const double h = e.dot(qp.terminal.P * e) - qp.terminal.level;
+      terminal_.t = std::max(-h, floor * level);
+      terminal_.lam = mu0 / terminal_.t;
+    }
   }
 }
 

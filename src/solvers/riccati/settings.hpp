@@ -51,5 +51,7 @@ using EqSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, ocp::k
 constexpr int kRefinementPasses = 3;
 /// Iterations without a better iterate after which the loop stops ("no progress").
 constexpr int kNoProgressIterations = 25;
+/// Warm start: the terminal multiplier never starts below this (iterate.cpp, initialize).
+constexpr double kTerminalMultiplierFloor = 1e-8;
 
 }  // namespace quadmpc::solvers::QUADMPC_RICCATI_NS

@@ -14,15 +14,35 @@ start:
 goal:
   position: [5, 2, 1.5]
   tolerance: 0.05
+  yaw: 0
 obstacles: []
 wind:
+  model: constant
   acceleration: [1, -0.6, 0.3]
+  gusts:
+    amplitude: 1
+    duration: 2
+    interval: 5
+  dryden:
+    intensity: [0.5, 0.5, 0.25]
+    length_scale: [23, 23, 3]
+    airspeed: 2
+    drag_coefficient: 0.53
 noise:
   position_std: 0
   other_std: 0
 plant:
   substeps: 10
+  vehicle:
+    mass: 0.468
+    arm_length: 0.225
+    inertia: [0.004856, 0.004856, 0.008801]
+    yaw_moment_coefficient: 0.0383
+  rotor_time_constant: 0
+  rotor_force_std: 0
 controller:
+  type: mpc
+  model: paper
   dt: 0.1
   discretization: zoh
   solver: riccati
@@ -37,6 +57,8 @@ controller:
     velocity: 1
     angle: 1
     angular_rate: 1
+    yaw: 1000
+    yaw_rate: 1
     input: 0.02
   max_tilt: 0.5
   obstacle_margin: 0.1
@@ -49,8 +71,15 @@ controller:
     fraction: 0
     mode: mixed
 observer:
+  type: luenberger
   eigenvalues: [-0.1, -0.1, -0.1, -0.03, -0.03, -0.03, 0.3, 0.3, 0.6, 0.6, -0.05, -0.05, -0.05]
   design: place
+  kalman:
+    gain: steady_state
+    initial_wind_std: 1
+    position_std: 0.001
+    state_std: 0.001
+    wind_rate: 0.05
 forest:
   enabled: false
   count: [6, 12]

@@ -14,6 +14,7 @@ start:
 goal:
   position: [10, 0.569643571926779, 1]
   tolerance: 0.05
+  yaw: 0
 obstacles:
   - {center: [5.629125985665281, -3.643261047408719], radius: 0.4797208454885832}
   - {center: [9.708903010007358, -3.7479253228791998], radius: 0.5414992362027058}
@@ -27,13 +28,32 @@ obstacles:
   - {center: [7.842477192586267, -1.4598256688598434], radius: 0.4075522857031598}
   - {center: [3.1507124403900644, 2.5156170446398116], radius: 0.3054538048952409}
 wind:
+  model: constant
   acceleration: [-0.001884924413702775, 0.0008818454065839138, 0]
+  gusts:
+    amplitude: 1
+    duration: 2
+    interval: 5
+  dryden:
+    intensity: [0.5, 0.5, 0.25]
+    length_scale: [23, 23, 3]
+    airspeed: 2
+    drag_coefficient: 0.53
 noise:
   position_std: 0.05
   other_std: 0.001
 plant:
   substeps: 10
+  vehicle:
+    mass: 0.468
+    arm_length: 0.225
+    inertia: [0.004856, 0.004856, 0.008801]
+    yaw_moment_coefficient: 0.0383
+  rotor_time_constant: 0
+  rotor_force_std: 0
 controller:
+  type: mpc
+  model: paper
   dt: 0.1
   discretization: zoh
   solver: riccati
@@ -48,6 +68,8 @@ controller:
     velocity: 1
     angle: 1
     angular_rate: 1
+    yaw: 1000
+    yaw_rate: 1
     input: 0.02
   max_tilt: 0.5
   obstacle_margin: 0.1
@@ -60,8 +82,15 @@ controller:
     fraction: 0
     mode: mixed
 observer:
+  type: luenberger
   eigenvalues: [-0.1, -0.1, -0.1, -0.03, -0.03, -0.03, 0.3, 0.3, 0.6, 0.6, -0.05, -0.05, -0.05]
   design: decoupled
+  kalman:
+    gain: steady_state
+    initial_wind_std: 1
+    position_std: 0.001
+    state_std: 0.001
+    wind_rate: 0.05
 forest:
   enabled: false
   count: [6, 12]

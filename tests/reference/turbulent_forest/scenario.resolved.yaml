@@ -14,6 +14,7 @@ start:
 goal:
   position: [10, -1.1450047281749285, 1]
   tolerance: 0.05
+  yaw: 0
 obstacles:
   - {center: [3.5369668406813695, -4.72209653055654], radius: 0.5331621015312463}
   - {center: [5.8660898971636986, 4.0031944806365445], radius: 0.35452504852125694}
@@ -38,8 +39,16 @@ noise:
   other_std: 0.001
 plant:
   substeps: 10
+  vehicle:
+    mass: 0.468
+    arm_length: 0.225
+    inertia: [0.004856, 0.004856, 0.008801]
+    yaw_moment_coefficient: 0.0383
+  rotor_time_constant: 0
+  rotor_force_std: 0
 controller:
   type: mpc
+  model: paper
   dt: 0.1
   discretization: zoh
   solver: riccati
@@ -54,6 +63,8 @@ controller:
     velocity: 1
     angle: 1
     angular_rate: 1
+    yaw: 1000
+    yaw_rate: 1
     input: 0.02
   max_tilt: 0.5
   obstacle_margin: 0.1
@@ -70,6 +81,9 @@ observer:
   eigenvalues: [-0.1, -0.1, -0.1, -0.03, -0.03, -0.03, 0.3, 0.3, 0.6, 0.6, -0.05, -0.05, -0.05]
   design: decoupled
   kalman:
+    gain: steady_state
+    initial_wind_std: 1
+    position_std: 0.001
     state_std: 0.001
     wind_rate: 0.05
 forest:
