@@ -142,7 +142,7 @@ template nlohmann::json analysis_json(const Scenario&, const sim::BasicControlle
 template std::string analysis_text(const Scenario&, const sim::BasicControllerDesign<kPaperStates>&);
 template std::string analysis_text(const Scenario&, const sim::BasicControllerDesign<kFullStates>&);
 
-std::string summary_text(const sim::Summary& s, const std::filesystem::path& out_dir) {
+std::string summary_text(const sim::Summary& s, const std::filesystem::path& out_dir, LogFiles logs) {
   std::ostringstream o;
   o.precision(4);
   o << s.name << " (seed " << s.seed << "): ";
@@ -157,7 +157,8 @@ std::string summary_text(const sim::Summary& s, const std::filesystem::path& out
     << " ms, max " << s.solve_time_ms.max << " ms; wall time " << s.wall_time_s << " s\n";
   o << "  disturbance estimate error " << s.disturbance_estimate_error << " m/s^2, state estimate RMSE "
     << s.state_estimate_rmse << "\n";
-  o << "  wrote " << (out_dir / "log.csv").string() << ", summary.json, scenario.resolved.yaml\n";
+  if (logs == LogFiles::kFull) o << "  wrote " << (out_dir / "log.csv").string() << ", summary.json, scenario.resolved.yaml\n";
+  else o << "  wrote " << (out_dir / "summary.json").string() << ", scenario.resolved.yaml (no log.csv: --logs none)\n";
   return o.str();
 }
 
@@ -179,10 +180,16 @@ void prepare_output_dir(const std::filesystem::path& dir) {
     throw InputError("--out", 0, 0, "", "cannot create the output folder '" + dir.string() + "' (" + ec.message() + ")");
 }
 
-void write_run(const std::filesystem::path& dir, const Scenario& s, const sim::RunResult& r) {
+std::optional<LogFiles> parse_log_files(const std::string& text) {
+  if (text == "full") return LogFiles::kFull;
+  if (text == "none") return LogFiles::kNone;
+  return std::nullopt;
+}
+
+void write_run(const std::filesystem::path& dir, const Scenario& s, const sim::RunResult& r, LogFiles logs) {
   std::filesystem::create_directories(dir);
   io::write_file_atomic(dir / "scenario.resolved.yaml", to_yaml(s));
-  io::write_file_atomic(dir / "log.csv", sim::log_csv(r));
+  if (logs == LogFiles::kFull) io::write_file_atomic(dir / "log.csv", sim::log_csv(r));
   io::write_file_atomic(dir / "summary.json", sim::summary_json(r.summary).dump(2) + "\n");
 }
 

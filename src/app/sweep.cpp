@@ -449,7 +449,11 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepOptions& options,
     fs::create_directories(c.tmp);
     const fs::path scenario_file = c.tmp / "scenario.resolved.yaml";
     io::write_file_atomic(scenario_file, r.resolved_yaml);
-    const std::vector<std::string> args{exe.string(), "run", scenario_file.string(), "--out", c.tmp.string(), "--quiet"};
+    std::vector<std::string> args{exe.string(), "run", scenario_file.string(), "--out", c.tmp.string(), "--quiet"};
+    if (options.logs == LogFiles::kNone) {
+      args.push_back("--logs");
+      args.push_back("none");
+    }
     std::vector<char*> argv;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
@@ -486,7 +490,9 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepOptions& options,
     bool failed = true;
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
       std::string problem;
-      if (!fs::exists(c.tmp / "summary.json") || !fs::exists(c.tmp / "log.csv")) problem = "quadmpc run wrote no summary.json or log.csv";
+      if (!fs::exists(c.tmp / "summary.json") || (options.logs == LogFiles::kFull && !fs::exists(c.tmp / "log.csv")))
+        problem = options.logs == LogFiles::kFull ? "quadmpc run wrote no summary.json or log.csv"
+                                                  : "quadmpc run wrote no summary.json";
       else if (io::read_file(c.tmp / "scenario.resolved.yaml") != r.resolved_yaml)
         problem = "quadmpc run resolved the scenario differently from the sweep (to_yaml does not round-trip)";
       if (problem.empty()) {

@@ -58,15 +58,22 @@ int run_analyze(const CommonOptions& o, bool json) {
   return kExitOk;
 }
 
-int run_run(const CommonOptions& o, const std::string& out, bool quiet) {
+/// --logs full|none, or bad input located at --logs.
+quadmpc::app::LogFiles log_files(const std::string& text) {
+  if (const auto l = quadmpc::app::parse_log_files(text)) return *l;
+  throw quadmpc::InputError("--logs", 0, 0, "", "expected full or none, got '" + text + "'");
+}
+
+int run_run(const CommonOptions& o, const std::string& out, bool quiet, const std::string& logs_text) {
+  const quadmpc::app::LogFiles logs = log_files(logs_text);
   const auto loaded = quadmpc::app::load(o.scenario, o.sets);
   quadmpc::sim::visit_model(loaded.scenario.controller.model, [&](auto nx) {
     const auto design = quadmpc::sim::design_controller<nx()>(loaded.scenario, loaded.locations);
     const std::filesystem::path dir = out.empty() ? quadmpc::app::fresh_output_dir(loaded.scenario.name) : std::filesystem::path(out);
     quadmpc::app::prepare_output_dir(dir);  // before the flight, so a bad --out costs nothing
     const auto result = quadmpc::sim::run_closed_loop(loaded.scenario, design);
-    quadmpc::app::write_run(dir, loaded.scenario, result);
-    if (!quiet) std::cout << quadmpc::app::summary_text(result.summary, dir);
+    quadmpc::app::write_run(dir, loaded.scenario, result, logs);
+    if (!quiet) std::cout << quadmpc::app::summary_text(result.summary, dir, logs);
   });
   return kExitOk;
 }
@@ -140,7 +147,7 @@ std::string sweep_table(const quadmpc::app::SweepPlan& plan, const quadmpc::app:
 
 struct SweepCliOptions {
   CommonOptions common;
-  std::string seeds, shard, out;
+  std::string seeds, shard, out, logs = "full";
   int jobs = 0;
   bool quiet = false, retry_failed = false;
 };
@@ -156,6 +163,7 @@ int run_sweep(const SweepCliOptions& o) {
   options.out = o.out.empty() ? plan.default_out() : std::filesystem::path(o.out);
   options.jobs = o.jobs > 0 ? o.jobs : available_cores();
   options.retry_failed = o.retry_failed;
+  options.logs = log_files(o.logs);
   const bool progress_line = !o.quiet && ::isatty(STDOUT_FILENO);
   auto on_progress = [&](const quadmpc::app::SweepProgress& p) {
     std::string l = "sweep: " + std::to_string(p.done) + "/" + std::to_string(p.total) + " runs, " +
@@ -290,7 +298,7 @@ int main(int argc, char** argv) {
 
   CommonOptions analyze_opts, run_opts;
   bool json = false, quiet = false;
-  std::string out_dir;
+  std::string out_dir, run_logs = "full";
 
   CLI::App* analyze = app.add_subcommand(
       "analyze", "Print the linear model, DARE solution P and LQR gain K, controllability and Hautus "
@@ -304,6 +312,8 @@ int main(int argc, char** argv) {
   add_common(run, run_opts);
   run->add_option("--out", out_dir, "output folder (default: a fresh folder named after the scenario)");
   run->add_flag("--quiet", quiet, "print nothing on success");
+  run->add_option("--logs", run_logs,
+                  "full (default): log.csv, summary.json, scenario.resolved.yaml; none: no log.csv");
 
   SweepCliOptions sweep_opts;
   CLI::App* sweep = app.add_subcommand(
@@ -323,6 +333,9 @@ int main(int argc, char** argv) {
   sweep->add_option("--shard", sweep_opts.shard, "run only shard K of N (1-based): the runs with index % N == K-1");
   sweep->add_flag("--quiet", sweep_opts.quiet, "no progress line, even on a terminal (the final table is printed)");
   sweep->add_flag("--retry-failed", sweep_opts.retry_failed, "run the failed runs of a previous invocation again");
+  sweep->add_option("--logs", sweep_opts.logs,
+                    "full (default): every run folder keeps log.csv, summary.json and scenario.resolved.yaml; "
+                    "none: no log.csv (sweep.csv is the same either way)");
 
   std::vector<std::string> merge_dirs;
   std::string merge_out;
@@ -403,7 +416,7 @@ int main(int argc, char** argv) {
 
   try {
     if (analyze->parsed()) return run_analyze(analyze_opts, json);
-    if (run->parsed()) return run_run(run_opts, out_dir, quiet);
+    if (run->parsed()) return run_run(run_opts, out_dir, quiet, run_logs);
     if (sweep->parsed()) return run_sweep(sweep_opts);
     if (merge->parsed()) return run_merge(merge_dirs, merge_out);
     if (compare->parsed()) return run_compare(compare_opts);

@@ -2,6 +2,8 @@
 // failing runs. Each sweep is tiny (1 s of flight, 2 to 6 runs) so the suite stays fast.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <chrono>
 #include <csignal>
 #include <map>
@@ -138,6 +140,43 @@ TEST(Sweep, SameTableInTheSameOrderAtOneAndTwoJobs) {
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_NE(again.out.find("0 run now, 4 found from before"), std::string::npos) << again.out;
   EXPECT_EQ(without_wall_clock(one / "sweep.csv"), without_wall_clock(two / "sweep.csv"));
+}
+
+TEST(Sweep, LogsNoneKeepsTheSummariesAndGivesTheSameTable) {
+  const fs::path full = fresh_dir("logs_full"), none = fresh_dir("logs_none");
+  const Result a = cli("sweep " + kSweep + " --jobs 2 --out " + full.string());
+  ASSERT_EQ(a.status, 0) << a.err;
+  const Result b = cli("sweep " + kSweep + " --jobs 2 --logs none --out " + none.string());
+  ASSERT_EQ(b.status, 0) << b.err;
+  EXPECT_EQ(without_wall_clock(full / "sweep.csv"), without_wall_clock(none / "sweep.csv"));
+  const auto t = rows(none / "sweep.csv");
+  ASSERT_EQ(t.size(), 5u);
+  for (int i = 1; i <= 4; ++i) {
+    const fs::path run = none / "runs" / t[i][0];
+    EXPECT_TRUE(fs::exists(run / "summary.json"));
+    EXPECT_TRUE(fs::exists(run / "scenario.resolved.yaml"));
+    EXPECT_FALSE(fs::exists(run / "log.csv"));
+    // The summary is the same flight's: equal to the full sweep's, wall clock aside.
+    auto sa = nlohmann::json::parse(slurp(full / "runs" / t[i][0] / "summary.json"));
+    auto sb = nlohmann::json::parse(slurp(run / "summary.json"));
+    for (auto* j : {&sa, &sb}) {
+      j->erase("wall_time_s");
+      j->erase("solve_time_ms");
+    }
+    EXPECT_EQ(sa, sb) << t[i][0];
+  }
+  // `run --logs none` writes the same two files; a bad value is one located line, exit 2.
+  const fs::path one = fresh_dir("run_logs_none");
+  const Result r = cli("run --set duration=1 --logs none --quiet --out " + one.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(one / "summary.json"));
+  EXPECT_FALSE(fs::exists(one / "log.csv"));
+  for (const std::string& bad : {"run --logs some --out " + (one / "x").string(), "sweep " + kSweep + " --logs some"}) {
+    const Result e = cli(bad);
+    EXPECT_EQ(e.status, 2) << bad;
+    EXPECT_EQ(e.err, "--logs:0:0: expected full or none, got 'some'\n") << bad;
+    EXPECT_FALSE(fs::exists(one / "x")) << bad;
+  }
 }
 
 TEST(Sweep, KilledAtARandomMomentAndResumedGivesTheSameTable) {

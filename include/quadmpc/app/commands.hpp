@@ -2,6 +2,7 @@
 // What the subcommands compute and write, apart from parsing the command line (src/cli) so
 // that tests can call them directly. Nothing here prints.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,16 +30,26 @@ nlohmann::json analysis_json(const Scenario& s, const sim::BasicControllerDesign
 template <int NX>
 std::string analysis_text(const Scenario& s, const sim::BasicControllerDesign<NX>& d);
 
-std::string summary_text(const sim::Summary& s, const std::filesystem::path& out_dir);
+
 
 /// The fresh default output folder: ./<name>, else ./<name>-2, -3, ...
 std::filesystem::path fresh_output_dir(const std::string& scenario_name);
 
-/// Writes log.csv, summary.json and scenario.resolved.yaml into dir (created if needed), each
-/// atomically.
 /// Makes `dir` ready to hold a run's files, creating it if needed; bad input (an InputError at
 /// --out naming the path and why) when it is an existing file or cannot be created.
 void prepare_output_dir(const std::filesystem::path& dir);
-void write_run(const std::filesystem::path& dir, const Scenario& s, const sim::RunResult& r);
+
+/// Which files a run writes (`--logs`): full = log.csv, summary.json and scenario.resolved.yaml;
+/// none = the summary and the resolved scenario only (Monte Carlo batches nobody reads logs of).
+enum class LogFiles { kFull, kNone };
+/// "full" or "none" (anything else: nullopt).
+std::optional<LogFiles> parse_log_files(const std::string& text);
+
+std::string summary_text(const sim::Summary& s, const std::filesystem::path& out_dir,
+                         LogFiles logs = LogFiles::kFull);
+
+/// Writes the run's files (logs) into dir (created if needed), each atomically.
+void write_run(const std::filesystem::path& dir, const Scenario& s, const sim::RunResult& r,
+               LogFiles logs = LogFiles::kFull);
 
 }  // namespace quadmpc::app

@@ -21,6 +21,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "quadmpc/app/commands.hpp"
+
 namespace quadmpc::app {
 
 /// FNV-1a, 64 bits (offset basis 0xcbf29ce484222325, prime 0x100000001b3) over the bytes.
@@ -131,6 +133,7 @@ struct SweepOptions {
   int jobs = 1;                       ///< child processes at once
   bool retry_failed = false;          ///< redo runs with a .error file
   std::filesystem::path executable;   ///< the quadmpc binary (default /proc/self/exe)
+  LogFiles logs = LogFiles::kFull;    ///< what each run folder keeps (`--logs`); sweep.csv the same either way
 };
 
 struct SweepResult {
