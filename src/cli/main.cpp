@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "quadmpc/app/bench.hpp"
+#include "quadmpc/app/profile.hpp"
 #include "quadmpc/app/commands.hpp"
 #include "quadmpc/app/compare.hpp"
 #include "quadmpc/app/sweep.hpp"
@@ -235,6 +236,14 @@ int run_bench(const BenchCliOptions& o) {
   return kExitOk;
 }
 
+int run_profile(const CommonOptions& o, const quadmpc::app::ProfileOptions& options, bool json) {
+  const auto loaded = quadmpc::app::load(o.scenario, o.sets);
+  const auto report = quadmpc::app::profile_scenario(loaded.scenario, options);
+  if (json) std::cout << quadmpc::app::profile_json(report).dump(2) << "\n";
+  else std::cout << quadmpc::app::profile_text(report);
+  return kExitOk;
+}
+
 int run_compare(const CompareCliOptions& o) {
   quadmpc::app::CompareOptions options;
   options.tolerance = {o.rtol, o.atol};
@@ -393,6 +402,19 @@ int main(int argc, char** argv) {
   bench->add_flag("--json", bench_opts.json, "one JSON object on stdout");
   bench->add_flag("--quiet", bench_opts.quiet, "no progress lines on stderr");
 
+  CommonOptions profile_opts;
+  quadmpc::app::ProfileOptions profile_options;
+  bool profile_json_out = false;
+  CLI::App* profile = app.add_subcommand(
+      "profile", "Where one flight's time goes, by part: the controller design, the closed loop's parts "
+                 "(wind, observer, planner, target selector, QP solver, the controller around it, plant, "
+                 "log rows, summary) and the log text; medians over --runs flights after a warm-up "
+                 "flight. A benchmark: it prints figures and never fails on speed.");
+  add_common(profile, profile_opts);
+  profile->add_option("--runs", profile_options.runs, "timed flights, median kept per part (default 10)")
+      ->check(CLI::PositiveNumber);
+  profile->add_flag("--json", profile_json_out, "one JSON object on stdout");
+
   bool schema_markdown = false;
   CLI::App* schema = app.add_subcommand(
       "schema", "Print the JSON Schema (draft 2020-12) of scenario files, from the same declaration of "
@@ -421,6 +443,7 @@ int main(int argc, char** argv) {
     if (merge->parsed()) return run_merge(merge_dirs, merge_out);
     if (compare->parsed()) return run_compare(compare_opts);
     if (bench->parsed()) return run_bench(bench_opts);
+    if (profile->parsed()) return run_profile(profile_opts, profile_options, profile_json_out);
     if (schema->parsed()) {
       std::cout << (schema_markdown ? quadmpc::scenario_key_table() : quadmpc::scenario_json_schema());
       return kExitOk;

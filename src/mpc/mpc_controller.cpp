@@ -127,6 +127,7 @@ ControlOutput BasicMpcController<NX>::step(const ControlInput& in) {
   build(in, qp_);
   shift_into_warm_start(qp_);
   out.result = solver_->solve(qp_, have_warm_ ? &warm_ : nullptr, solution_);
+  out.solve_time_total_ms = out.result.solve_time_ms;
   bool ok = usable(qp_, solution_, out.result);
   if (!ok) ++out.failed_solves;
   if (!ok && qp_.terminal.active) {
@@ -134,6 +135,7 @@ ControlOutput BasicMpcController<NX>::step(const ControlInput& in) {
     qp_.terminal.active = false;
     out.terminal_relaxed = true;
     out.result = solver_->solve(qp_, nullptr, solution_);
+    out.solve_time_total_ms += out.result.solve_time_ms;
     ok = usable(qp_, solution_, out.result);
     if (!ok) ++out.failed_solves;
   }

@@ -90,12 +90,24 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
                        Random(Random::derive(s.seed, kRotorStream)));
   PlantState x = plant::hover_state(s.start_position);
   InputVector u_prev = InputVector::Zero();
+  // The profile: each part's wall time, summed over the steps (a clock read between parts).
+  LoopProfile profile;
+  double controller_solve_seconds = 0.0;
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point mark = wall_start;
+  const auto lap = [&mark](double& part) {
+    const Clock::time_point now = Clock::now();
+    part += std::chrono::duration<double>(now - mark).count();
+    mark = now;
+  };
+  lap(profile.setup);
   for (int k = 0; k < steps; ++k) {
     LogRow row;
     StepFacts facts;
     row.t = std::round(k * cfg.dt * 1e9) / 1e9;  // [s], printed without binary noise (0.3, not 0.30000000000000004)
     row.x_true = x;
     row.d_true = wind->acceleration(row.t);
+    lap(profile.wind);
 
     // 1. Measurement with seeded Gaussian noise; 2. the estimate (the current measurement
     // corrects the prediction made with the last input).
@@ -109,6 +121,7 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
     const StateVector x_hat = estimator->state();
     row.x_hat = x_hat.template head<kPaperStates>();
     row.d_hat = estimator->disturbance();
+    lap(profile.observer);
 
     // 3. Halfplanes, stage and intermediate goal about the estimated position.
     const planner::Plan& plan = planner.plan(row.x_hat.head<2>());
@@ -116,17 +129,20 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
     row.goal = plan.goal_W;
     row.stage = plan.stage2 ? 2 : 1;
     row.halfplanes = plan.halfplanes;
+    lap(profile.planner);
 
     // 4. Target for the current goal and the estimated wind; 5. the terminal level about it.
     const target::BasicTargetResult<NX> tr = selector.select(plan.goal_W, row.d_hat, s.goal_yaw);
     row.x_ref = tr.x_r.template head<kPaperStates>();
     row.target_exact = tr.exact;
+    lap(profile.target);
     if (plan.stage2) {
       const planner::TerminalLevel tl = planner.terminal_level(tr.x_r, tr.u_r);
       row.terminal_level = tl.level;
       facts.terminal_c_max = tl.c_max;
       facts.terminal_binding = tl.binding;
     }
+    lap(profile.planner);
 
     // 6. The controller.
     mpc::BasicControlInput<NX> in;
@@ -138,6 +154,8 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
     in.stage2 = plan.stage2;
     in.terminal_level = row.terminal_level;
     const mpc::ControlOutput out = controller->step(in);
+    lap(profile.controller);
+    controller_solve_seconds += 1e-3 * out.solve_time_total_ms;
     row.solver_status = out.result.status;
     row.solver_error = out.result.error;
     row.solved_qp = out.solved_qp;
@@ -155,15 +173,24 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
     row.clearance = obstacles::clearance(s.obstacles, s.vehicle.radius, x.head<2>());
     if (on_step) on_step(row, *controller);
     recorder.record(row, facts);
+    lap(profile.logging);
 
     // 7. Plant: the rotors follow the commanded forces, the wind is held over the period.
     rotors.begin_period(row.F);
     x = plant::simulate_period(plant_params, x, rotors, row.d_true, cfg.dt, s.plant.substeps);
     rotors.end_period(cfg.dt);
     u_prev = u;
+    lap(profile.plant);
   }
-  return recorder.finish(x, faults ? faults->injected() : 0,
-                         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
+  RunResult result = recorder.finish(x, faults ? faults->injected() : 0,
+                                     std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
+  lap(profile.summary);
+  // The solves inside the controller's step are the solver's share (every solve of the step:
+  // a terminal relaxation solves twice, and the log reports the last).
+  profile.solver = controller_solve_seconds;
+  profile.controller -= profile.solver;
+  result.profile = profile;
+  return result;
 }
 
 template RunResult run_closed_loop(const Scenario&, const BasicControllerDesign<kPaperStates>&,

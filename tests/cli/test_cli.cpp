@@ -150,6 +150,35 @@ TEST(Cli, RunWritesTheThreeFilesAndTheResolvedScenarioReproducesIt) {
   EXPECT_EQ(without_wall_clock(out / "log.csv"), without_wall_clock(again / "log.csv"));
 }
 
+TEST(Cli, ProfilePrintsEveryPartOfAFlight) {
+  const Result r = run("profile --set duration=2 --runs 2 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["steps"], 20);
+  EXPECT_EQ(j["runs"], 2);
+  std::vector<std::string> names;
+  double sum = 0.0;
+  for (const auto& p : j["parts_s"]) {
+    names.push_back(p["part"]);
+    EXPECT_GE(p["seconds"].get<double>(), 0.0) << p["part"];
+    sum += p["seconds"].get<double>();
+  }
+  const std::vector<std::string> expected{"controller design", "loop set-up", "wind", "observer", "planner",
+                                          "target selector", "QP solver", "controller (around the solves)", "plant",
+                                          "log rows", "summary", "log.csv and summary.json text"};
+  EXPECT_EQ(names, expected);
+  EXPECT_GT(j["parts_s"][6]["seconds"].get<double>(), 0.0);  // the QP solver did work
+  EXPECT_GT(j["flight_s"].get<double>(), 0.0);
+  EXPECT_GT(sum, 0.0);
+  const Result t = run("profile --set duration=1 --runs 1");
+  ASSERT_EQ(t.status, 0) << t.err;
+  for (const char* s : {"quadmpc profile: paper_forest, 10 steps", "QP solver", "per step us", "share"})
+    EXPECT_NE(t.out.find(s), std::string::npos) << s;
+  const Result bad = run("profile --runs 0");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(lines(bad.err), 1) << bad.err;
+}
+
 TEST(Cli, BenchPrintsFiguresForEveryBackendAndRejectsBadInput) {
   // A small bench (5 QPs at N = 5, one repeat, a 3 s flight): the figures are there and sane;
   // whether one backend is faster is not a pass/fail question.

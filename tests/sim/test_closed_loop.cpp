@@ -101,6 +101,30 @@ TEST(ClosedLoop, SameScenarioAndSeedGiveTheSameLog) {
   EXPECT_NE(sim::log_csv(a), sim::log_csv(c));
 }
 
+TEST(ClosedLoop, TheProfileAccountsForTheFlight) {
+  // aligned: stage 1 then stage 2, no terminal relaxation, so every step solves once and the
+  // profile's solver part is the log's solve times added up; each part is nonnegative.
+  const Scenario s = load_scenario_file(scenario_path("aligned"), {"duration=12"});
+  const auto r = sim::run_closed_loop(s, sim::design_controller(s));
+  ASSERT_EQ(r.summary.terminal_relaxed_steps, 0);
+  double logged = 0.0;
+  for (const auto& row : r.log) logged += 1e-3 * row.solve_time_ms;
+  const sim::LoopProfile& p = r.profile;
+  EXPECT_DOUBLE_EQ(p.solver, logged);
+  // The loop's parts (the summary comes after wall_time_s is read) tile [start, end of the loop].
+  const double parts[] = {p.setup, p.wind, p.observer, p.planner, p.target, p.solver, p.controller, p.plant, p.logging};
+  double sum = 0.0;
+  for (double v : parts) {
+    EXPECT_GE(v, 0.0);
+    sum += v;
+  }
+  EXPECT_GE(p.summary, 0.0);
+  EXPECT_GT(p.solver, 0.0);
+  EXPECT_GT(p.plant, 0.0);
+  EXPECT_LE(sum, r.summary.wall_time_s + 1e-9);
+  EXPECT_GT(sum, 0.9 * r.summary.wall_time_s);
+}
+
 TEST(ClosedLoop, ResolvedScenarioReproducesTheRun) {
   const Scenario s = load_scenario_file(scenario_path("paper_wind_noise"), {"duration=3"});
   const Scenario back = load_scenario_string(to_yaml(s), "resolved");

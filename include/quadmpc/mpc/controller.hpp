@@ -64,6 +64,7 @@ struct ControlOutput {
   bool fallback = false;                ///< the input did not come from the controller's own law
   bool solved_qp = true;                ///< false: the controller solved no QP (result is empty)
   solvers::SolveResult result;          ///< of the (last) solve this step
+  double solve_time_total_ms = 0.0;     ///< every solve this step (a terminal relaxation solves twice) [ms]
   bool terminal_relaxed = false;        ///< stage 2 solve retried without the terminal set
   int failed_solves = 0;                ///< solves this step that were not usable (bad status, or
                                         ///< a "solved" answer that was non-finite or misshapen)

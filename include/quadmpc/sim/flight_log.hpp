@@ -84,9 +84,25 @@ struct Summary {
   std::string terminal_binding;
 };
 
+/// Wall time of one flight's closed loop by part [s], summed over the steps (`quadmpc profile`).
+/// Wall clock: never in summary.json or the logs, which stay the same run after run.
+struct LoopProfile {
+  double setup = 0.0;       ///< the components built before the first step (solver workspace, observer, planner, ...)
+  double wind = 0.0;        ///< the disturbance of each step
+  double observer = 0.0;    ///< noisy measurement and the estimator's update
+  double planner = 0.0;     ///< halfplanes, stage and intermediate goal; the terminal level in stage 2
+  double target = 0.0;      ///< the target selector
+  double solver = 0.0;      ///< inside the QP solves (the solve_time_ms the log reports)
+  double controller = 0.0;  ///< the controller's own work around the solves (building the QP, the warm start, fallbacks)
+  double plant = 0.0;       ///< the rotors and the RK4 integration of the nonlinear plant
+  double logging = 0.0;     ///< the log row, clearance, the step callback and the recorder
+  double summary = 0.0;     ///< the summary after the last step
+};
+
 struct RunResult {
   std::vector<LogRow> log;
   Summary summary;
+  LoopProfile profile;
 };
 
 /// log.csv text of a run (header and one row per step).
