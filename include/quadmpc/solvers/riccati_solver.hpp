@@ -46,9 +46,10 @@ struct RiccatiOptions {
   double warm_slack = 1e-8;
   double warm_mu = 1e-5;
   /// A warm start whose mean complementarity exceeds warm_restart_mu * warm_mu is dropped for
-  /// the cold start before the first Newton step (0: never). Over the QPs of seven shipped
-  /// scenarios at N = 30 and 100, every warm start that fit had a mean of warm_mu (1e-5) and
-  /// every one above 1e-4 needed 11 to 18 iterations (cold: 5 to 7).
+  /// the cold start before the first Newton step (0: never). Over every QP of four shipped
+  /// scenarios (paper, paper_wind_noise, random_forest, gusty_forest) at N = 30 and 100 and of the
+  /// noisy climb, every warm start that fit had a mean of warm_mu (1e-5) and every one above 1e-4
+  /// needed 11 to 18 iterations (cold: 5 to 7).
   double warm_restart_mu = 10.0;
   /// Multipliers beyond divergence_threshold * (1 + gradient scale) with the primal residual
   /// still unconverged are read as infeasibility (diverging dual = Farkas certificate).
