@@ -62,11 +62,12 @@ struct Timed {
   solvers::SolveResult result;
 };
 
+/// rec's QP timed with the warm start the loop gave it, or (cold) with none.
 template <int NX>
 Timed time_solve(solvers::BasicQpSolver<NX>& solver, const sim::BasicRecordedQp<NX>& rec,
-                 ocp::BasicOcpSolution<NX>& sol, int repeats) {
+                 ocp::BasicOcpSolution<NX>& sol, int repeats, bool cold = false) {
   Timed out;
-  const ocp::BasicOcpSolution<NX>* ws = rec.warm_start ? &*rec.warm_start : nullptr;
+  const ocp::BasicOcpSolution<NX>* ws = !cold && rec.warm_start ? &*rec.warm_start : nullptr;
   out.us = median_us(repeats, [&] { out.result = solver.solve(rec.qp, ws, sol); });
   return out;
 }
@@ -249,7 +250,7 @@ HorizonBench bench_horizon(const Scenario& sN, int N, const BenchOptions& o, con
   auto riccati = solvers::make_solver<NX>(SolverKind::kRiccati, settings);
   BasicUnconstrainedRiccati<NX> floor;
   std::vector<double> t_ipopt, t_riccati, t_floor, t_cold, its_r, its_cold;
-  double it_i = 0.0, it_r = 0.0;
+  double it_i = 0.0;
   ocp::BasicOcpSolution<NX> sol_i, sol_r, sol_c;
   say(std::string("timing Ipopt, riccati") + (o.cold ? " (warm and cold)" : "") + " and the floor on them");
   for (const auto& rec : qps) {
@@ -261,7 +262,6 @@ HorizonBench bench_horizon(const Scenario& sN, int N, const BenchOptions& o, con
     t_riccati.push_back(tr.us);
     t_floor.push_back(tf);
     it_i += ti.result.iterations;
-    it_r += tr.result.iterations;
     its_r.push_back(tr.result.iterations);
     h.solved_ipopt += ti.result.ok();
     h.solved_riccati += tr.result.ok();
@@ -274,8 +274,7 @@ HorizonBench bench_horizon(const Scenario& sN, int N, const BenchOptions& o, con
     q.warm_iterations = tr.result.iterations;
     q.warm_status = status_text(tr.result);
     if (o.cold) {
-      Timed tc;
-      tc.us = median_us(o.repeats, [&] { tc.result = riccati->solve(rec.qp, nullptr, sol_c); });
+      const Timed tc = time_solve(*riccati, rec, sol_c, o.repeats, /*cold=*/true);
       t_cold.push_back(tc.us);
       its_cold.push_back(tc.result.iterations);
       h.solved_riccati_cold += tc.result.ok();
@@ -293,6 +292,8 @@ HorizonBench bench_horizon(const Scenario& sN, int N, const BenchOptions& o, con
   }
   const double n = std::max<double>(1.0, static_cast<double>(qps.size()));
   h.mean_iterations_ipopt = it_i / n;
+  double it_r = 0.0;
+  for (double it : its_r) it_r += it;  // in the order the QPs were solved
   h.mean_iterations_riccati = it_r / n;
   h.ipopt = stats(t_ipopt);
   h.riccati = stats(t_riccati);

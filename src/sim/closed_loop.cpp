@@ -92,7 +92,6 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
   InputVector u_prev = InputVector::Zero();
   // The profile: each part's wall time, summed over the steps (a clock read between parts).
   LoopProfile profile;
-  double controller_solve_seconds = 0.0;
   using Clock = std::chrono::steady_clock;
   Clock::time_point mark = wall_start;
   const auto lap = [&mark](double& part) {
@@ -155,7 +154,7 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
     in.terminal_level = row.terminal_level;
     const mpc::ControlOutput out = controller->step(in);
     lap(profile.controller);
-    controller_solve_seconds += 1e-3 * out.solve_time_total_ms;
+    profile.solver += 1e-3 * out.solve_time_total_ms;
     row.solver_status = out.result.status;
     row.solver_error = out.result.error;
     row.solved_qp = out.solved_qp;
@@ -187,7 +186,6 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
   lap(profile.summary);
   // The solves inside the controller's step are the solver's share (every solve of the step:
   // a terminal relaxation solves twice, and the log reports the last).
-  profile.solver = controller_solve_seconds;
   profile.controller -= profile.solver;
   result.profile = profile;
   return result;
