@@ -1,12 +1,16 @@
 #include "quadmpc/app/sweep.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <cstring>
+#include <deque>
 #include <map>
+#include <mutex>
 #include <set>
 #include <thread>
 
@@ -21,6 +25,9 @@
 #include "quadmpc/common/error.hpp"
 #include "quadmpc/io/files.hpp"
 #include "quadmpc/scenario/loader.hpp"
+#include "quadmpc/sim/closed_loop.hpp"
+#include "quadmpc/sim/design_cache.hpp"
+#include "quadmpc/solvers/qp_solver.hpp"
 
 namespace fs = std::filesystem;
 
@@ -115,6 +122,42 @@ std::string signal_text(int sig) {
 
 bool is_interruption(int sig) { return sig == SIGKILL || sig == SIGTERM || sig == SIGINT || sig == SIGHUP; }
 
+/// How a flight ended, in a child's terms: exited with a code (0 done, 2 bad input, 1 internal
+/// error) and what it wrote on stderr, or stopped by a signal.
+struct FlightEnd {
+  bool exited = true;
+  int code = 0;
+  int signal = 0;
+  std::string err_text;
+};
+
+struct FlightCancelled {};
+
+/// What the child `quadmpc run scenario.resolved.yaml --out tmp --quiet [--logs none]` does, in
+/// this thread: load, design (the shared part from `designs`), fly, write. Cancelled at the next
+/// step once `cancel` holds a signal number (then nothing is kept: the caller removes tmp).
+FlightEnd fly_here(const PlannedRun& r, const fs::path& tmp, LogFiles logs, sim::DesignCache& designs,
+                   const std::atomic<int>& cancel) {
+  try {
+    KeyLocations where;
+    const Scenario s = load_scenario_string(r.resolved_yaml, "scenario.resolved.yaml", {}, &where);
+    sim::visit_model(s.controller.model, [&](auto nx) {
+      const auto design = designs.design<nx()>(s, where);
+      const auto result = sim::run_closed_loop(s, design, [&](const sim::LogRow&, const auto&) {
+        if (cancel.load(std::memory_order_relaxed) != 0) throw FlightCancelled{};
+      });
+      write_run(tmp, s, result, logs);
+    });
+    return {};
+  } catch (const FlightCancelled&) {
+    return {false, 0, cancel.load(), ""};
+  } catch (const InputError& e) {
+    return {true, 2, 0, std::string(e.what()) + "\n"};
+  } catch (const std::exception& e) {
+    return {true, 1, 0, std::string("quadmpc: internal error: ") + e.what() + "\n"};
+  }
+}
+
 }  // namespace
 
 std::uint64_t fnv1a64(std::string_view bytes) {
@@ -155,6 +198,12 @@ std::vector<std::string> split_set_values(std::string_view value) {
     out.back() += c;
   }
   return out;
+}
+
+std::optional<SweepWorkers> parse_sweep_workers(const std::string& text) {
+  if (text == "threads") return SweepWorkers::kThreads;
+  if (text == "processes") return SweepWorkers::kProcesses;
+  return std::nullopt;
 }
 
 SeedRange parse_seed_range(const std::string& text) {
@@ -280,6 +329,7 @@ SweepPlan plan_sweep(const SweepRequest& request) {
       const Scenario s = load_scenario_string(text, plan.source, run.overrides);
       run.resolved_yaml = to_yaml(s);
       run.seed = s.seed;
+      run.runs_in_threads = solvers::runs_in_threads(s.controller.solver);
       run.id = hex64(fnv1a64(run.resolved_yaml));
     } catch (const InputError& e) {
       run.invalid_reason = e.what();
@@ -436,15 +486,62 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepOptions& options,
     on_progress(progress);
   };
 
-  std::vector<Child> running;
   std::size_t next = 0;
   const int jobs = std::max(1, options.jobs);
   const pid_t parent = ::getpid();
+  auto tmp_dir = [&](const PlannedRun& r) { return runs_dir / (".tmp-" + r.id + "-" + std::to_string(parent)); };
+  auto stop_signal = [&]() -> int { return options.stop ? static_cast<int>(*options.stop) : 0; };
+
+  // How a flight ended, whichever worker flew it: as a child's wait status says it.
+  auto settle = [&](std::size_t i, const fs::path& tmp, const FlightEnd& end) {
+    const PlannedRun& r = *mine[i];
+    std::string err_text = end.err_text;
+    replace_all(err_text, tmp.string() + "/", "");
+    bool failed = true;
+    if (end.exited && end.code == 0) {
+      std::string problem;
+      if (!fs::exists(tmp / "summary.json") || (options.logs == LogFiles::kFull && !fs::exists(tmp / "log.csv")))
+        problem = options.logs == LogFiles::kFull ? "quadmpc run wrote no summary.json or log.csv"
+                                                  : "quadmpc run wrote no summary.json";
+      else if (io::read_file(tmp / "scenario.resolved.yaml") != r.resolved_yaml)
+        problem = "quadmpc run resolved the scenario differently from the sweep (to_yaml does not round-trip)";
+      if (problem.empty()) {
+        fs::rename(tmp, final_dir(r));
+        failed = false;
+      } else {
+        record_error(r, problem, {{"exit_status", 0}});
+      }
+    } else if (end.exited && end.code >= kExitCannotStart) {
+      // Not the run's fault (the binary could not be executed or /dev/null opened): not
+      // recorded, so the next invocation tries again.
+      std::string line = first_line(err_text);
+      if (line.empty()) line = "could not start quadmpc run (exit status " + std::to_string(end.code) + ")";
+      interrupted[i] = line + "; not recorded: run the sweep again";
+    } else if (end.exited) {
+      std::string line = first_line(err_text);
+      if (line.empty()) line = "quadmpc run exited with status " + std::to_string(end.code);
+      record_error(r, line, {{"exit_status", end.code}, {"stderr", err_text.substr(0, kMaxStderrKept)}});
+    } else if (is_interruption(end.signal)) {
+      interrupted[i] = "interrupted by " + signal_text(end.signal) + "; not recorded: run the sweep again to finish it";
+    } else {
+      std::string line = "crashed: " + signal_text(end.signal);
+      if (const std::string first = first_line(err_text); !first.empty()) line += ": " + first;
+      record_error(r, line, {{"signal", end.signal}, {"stderr", err_text.substr(0, kMaxStderrKept)}});
+    }
+    fs::remove_all(tmp);
+    --progress.running;
+    ++progress.done;
+    ++finished_here;
+    if (failed) ++progress.failed;
+  };
+
+  // Child processes: `quadmpc run` on the resolved scenario.
+  std::vector<Child> running;
   auto spawn = [&](std::size_t i) {
     const PlannedRun& r = *mine[i];
     Child c;
     c.run = i;
-    c.tmp = runs_dir / (".tmp-" + r.id + "-" + std::to_string(parent));
+    c.tmp = tmp_dir(r);
     c.stderr_path = runs_dir / (".tmp-" + r.id + "-" + std::to_string(parent) + ".stderr");
     fs::create_directories(c.tmp);
     const fs::path scenario_file = c.tmp / "scenario.resolved.yaml";
@@ -481,77 +578,113 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepOptions& options,
     ++progress.running;
     running.push_back(std::move(c));
   };
-
-  auto finish = [&](const Child& c, int status) {
-    const PlannedRun& r = *mine[c.run];
-    std::string err_text;
-    try { err_text = io::read_file(c.stderr_path); } catch (const std::runtime_error&) {}
-    replace_all(err_text, c.tmp.string() + "/", "");
-    bool failed = true;
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
-      std::string problem;
-      if (!fs::exists(c.tmp / "summary.json") || (options.logs == LogFiles::kFull && !fs::exists(c.tmp / "log.csv")))
-        problem = options.logs == LogFiles::kFull ? "quadmpc run wrote no summary.json or log.csv"
-                                                  : "quadmpc run wrote no summary.json";
-      else if (io::read_file(c.tmp / "scenario.resolved.yaml") != r.resolved_yaml)
-        problem = "quadmpc run resolved the scenario differently from the sweep (to_yaml does not round-trip)";
-      if (problem.empty()) {
-        fs::rename(c.tmp, final_dir(r));
-        failed = false;
-      } else {
-        record_error(r, problem, {{"exit_status", 0}});
-      }
-    } else if (WIFEXITED(status) && WEXITSTATUS(status) >= kExitCannotStart) {
-      // Not the run's fault (the binary could not be executed or /dev/null opened): not
-      // recorded, so the next invocation tries again.
-      std::string line = first_line(err_text);
-      if (line.empty()) line = "could not start quadmpc run (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
-      interrupted[c.run] = line + "; not recorded: run the sweep again";
-    } else if (WIFEXITED(status)) {
-      std::string line = first_line(err_text);
-      if (line.empty()) line = "quadmpc run exited with status " + std::to_string(WEXITSTATUS(status));
-      record_error(r, line, {{"exit_status", WEXITSTATUS(status)}, {"stderr", err_text.substr(0, kMaxStderrKept)}});
-    } else if (WIFSIGNALED(status) && is_interruption(WTERMSIG(status))) {
-      interrupted[c.run] = "interrupted by " + signal_text(WTERMSIG(status)) +
-                           "; not recorded: run the sweep again to finish it";
-    } else {
-      std::string line = "crashed: " + signal_text(WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-      if (const std::string first = first_line(err_text); !first.empty()) line += ": " + first;
-      record_error(r, line, {{"signal", WIFSIGNALED(status) ? WTERMSIG(status) : 0}, {"stderr", err_text.substr(0, kMaxStderrKept)}});
-    }
-    fs::remove_all(c.tmp);
-    fs::remove(c.stderr_path);
-    --progress.running;
-    ++progress.done;
-    ++finished_here;
-    if (failed) ++progress.failed;
-  };
-
-  report();
-  auto last_report = std::chrono::steady_clock::now();
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && static_cast<int>(running.size()) < jobs) {
-      spawn(todo[next++]);
-      report();
-    }
+  auto reap = [&] {
     bool reaped = false;
     for (auto it = running.begin(); it != running.end();) {
       int status = 0;
-      const pid_t got = ::waitpid(it->pid, &status, WNOHANG);
-      if (got == it->pid) {
-        finish(*it, status);
-        it = running.erase(it);
-        reaped = true;
-      } else {
-        ++it;
+      if (::waitpid(it->pid, &status, WNOHANG) != it->pid) { ++it; continue; }
+      FlightEnd end;
+      end.exited = WIFEXITED(status);
+      end.code = end.exited ? WEXITSTATUS(status) : 0;
+      end.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+      try { end.err_text = io::read_file(it->stderr_path); } catch (const std::runtime_error&) {}
+      fs::remove(it->stderr_path);
+      settle(it->run, it->tmp, end);
+      it = running.erase(it);
+      reaped = true;
+    }
+    return reaped;
+  };
+
+  // Worker threads: as many as --jobs, started when the first run for them is there; each flies
+  // one run at a time (queue -> fly_here -> finished); the files are settled here.
+  struct ThreadRun {
+    std::size_t run = 0;
+    fs::path tmp;
+    FlightEnd end;
+  };
+  std::mutex mutex;
+  std::condition_variable wake_workers, wake_sweep;
+  std::deque<ThreadRun> queue, finished;
+  bool closing = false;
+  int in_threads = 0;
+  std::atomic<int> cancel{0};
+  sim::DesignCache designs;
+  std::vector<std::thread> workers;
+  auto worker = [&] {
+    std::unique_lock lock(mutex);
+    for (;;) {
+      wake_workers.wait(lock, [&] { return closing || !queue.empty(); });
+      if (queue.empty()) return;
+      ThreadRun t = std::move(queue.front());
+      queue.pop_front();
+      lock.unlock();
+      t.end = fly_here(*mine[t.run], t.tmp, options.logs, designs, cancel);
+      lock.lock();
+      finished.push_back(std::move(t));
+      wake_sweep.notify_one();
+    }
+  };
+  auto stop_workers = [&] {
+    {
+      const std::lock_guard lock(mutex);
+      closing = true;
+    }
+    wake_workers.notify_all();
+    for (auto& w : workers) w.join();
+    workers.clear();
+  };
+  auto dispatch = [&](std::size_t i) {
+    const PlannedRun& r = *mine[i];
+    if (options.workers == SweepWorkers::kProcesses || !r.runs_in_threads) return spawn(i);
+    ThreadRun t{i, tmp_dir(r), {}};
+    fs::create_directories(t.tmp);
+    if (static_cast<int>(workers.size()) < jobs) workers.emplace_back(worker);
+    {
+      const std::lock_guard lock(mutex);
+      queue.push_back(std::move(t));
+    }
+    wake_workers.notify_one();
+    ++result.executed;
+    ++in_threads;
+    ++progress.running;
+  };
+
+  try {
+    report();
+    auto last_report = std::chrono::steady_clock::now();
+    while (next < todo.size() || progress.running > 0) {
+      if (const int sig = stop_signal(); sig != 0 && result.stopped_by == 0) {
+        result.stopped_by = sig;  // abandon: no new run, the flights in progress stopped
+        next = todo.size();
+        cancel = sig;
+        for (const auto& c : running) ::kill(c.pid, SIGTERM);
+      }
+      while (next < todo.size() && progress.running < jobs) dispatch(todo[next++]);
+      std::deque<ThreadRun> done;
+      {
+        std::unique_lock lock(mutex);
+        // Children are polled; threads say when they finish.
+        wake_sweep.wait_for(lock, running.empty() ? std::chrono::milliseconds(100) : std::chrono::milliseconds(5),
+                            [&] { return !finished.empty(); });
+        done.swap(finished);
+      }
+      bool changed = !done.empty();
+      for (const auto& t : done) settle(t.run, t.tmp, t.end);
+      changed = reap() || changed;
+      if (changed || std::chrono::steady_clock::now() - last_report > std::chrono::milliseconds(250)) {
+        report();
+        last_report = std::chrono::steady_clock::now();
       }
     }
-    if (reaped || std::chrono::steady_clock::now() - last_report > std::chrono::milliseconds(250)) {
-      report();
-      last_report = std::chrono::steady_clock::now();
-    }
-    if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  } catch (...) {
+    cancel = SIGTERM;
+    stop_workers();
+    throw;
   }
+  stop_workers();
+  result.in_threads = in_threads;
+  result.designs_computed = designs.computed();
 
   // The table, from what is on disk: the same whether this invocation ran the runs or found them.
   for (std::size_t i = 0; i < mine.size(); ++i) {

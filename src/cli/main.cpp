@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include <sched.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include "quadmpc/app/bench.hpp"
@@ -148,9 +150,34 @@ std::string sweep_table(const quadmpc::app::SweepPlan& plan, const quadmpc::app:
 
 struct SweepCliOptions {
   CommonOptions common;
-  std::string seeds, shard, out, logs = "full";
+  std::string seeds, shard, out, logs = "full", workers = "threads";
   int jobs = 0;
   bool quiet = false, retry_failed = false;
+};
+
+/// The signal that asked a sweep to stop (SIGINT, SIGTERM), 0 until then.
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+
+/// SIGINT and SIGTERM set g_stop_signal for the life of this object, then the old handlers return.
+class StopSignals {
+ public:
+  StopSignals() {
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    ::sigemptyset(&sa.sa_mask);
+    ::sigaction(SIGINT, &sa, &old_int_);
+    ::sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    ::sigaction(SIGINT, &old_int_, nullptr);
+    ::sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
 };
 
 int run_sweep(const SweepCliOptions& o) {
@@ -165,6 +192,10 @@ int run_sweep(const SweepCliOptions& o) {
   options.jobs = o.jobs > 0 ? o.jobs : available_cores();
   options.retry_failed = o.retry_failed;
   options.logs = log_files(o.logs);
+  if (const auto w = quadmpc::app::parse_sweep_workers(o.workers)) options.workers = *w;
+  else throw quadmpc::InputError("--workers", 0, 0, "", "expected threads or processes, got '" + o.workers + "'");
+  const StopSignals stop_signals;
+  options.stop = &g_stop_signal;
   const bool progress_line = !o.quiet && ::isatty(STDOUT_FILENO);
   auto on_progress = [&](const quadmpc::app::SweepProgress& p) {
     std::string l = "sweep: " + std::to_string(p.done) + "/" + std::to_string(p.total) + " runs, " +
@@ -177,10 +208,18 @@ int run_sweep(const SweepCliOptions& o) {
   if (progress_line) callback = on_progress;
   const auto result = quadmpc::app::run_sweep(plan, options, callback);
   if (progress_line) std::cout << "\r\033[K";
-  int failed = 0, resumed = 0;
+  int failed = 0, resumed = 0, finished = 0;
   for (const auto& r : result.rows) {
     failed += !r.ok;
     resumed += r.resumed;
+    finished += r.ok || (r.error != "not run" && r.error.find("not recorded") == std::string::npos);  // on disk
+  }
+  if (result.stopped_by != 0) {
+    const char* name = result.stopped_by == SIGINT ? "SIGINT" : result.stopped_by == SIGTERM ? "SIGTERM" : "a signal";
+    std::cerr << "quadmpc sweep: stopped by " << name << ": " << finished << " of " << result.rows.size()
+              << " runs finished and kept (the flights in progress were abandoned, nothing of them is kept); "
+              << "wrote " << result.csv.string() << "; run the same command again to resume\n";
+    return 128 + result.stopped_by;
   }
   std::cout << sweep_table(plan, result);
   std::cout << "wrote " << result.csv.string() << ": " << result.rows.size() << " runs";
@@ -334,7 +373,7 @@ int main(int argc, char** argv) {
                "stops the others. Exit 0 when every run has a row, failed or not.");
   add_common(sweep, sweep_opts.common);
   sweep->add_option("--seeds", sweep_opts.seeds, "seeds A..B (inclusive) or A, innermost in the product");
-  sweep->add_option("--jobs", sweep_opts.jobs, "child processes at once (default: the available cores)")
+  sweep->add_option("--jobs", sweep_opts.jobs, "runs at once (default: the available cores)")
       ->check(CLI::PositiveNumber);
   sweep->add_option("--out", sweep_opts.out,
                     "output folder (default: ./<scenario name>-sweep-<hash of the sweep>, the same for the "
@@ -342,6 +381,11 @@ int main(int argc, char** argv) {
   sweep->add_option("--shard", sweep_opts.shard, "run only shard K of N (1-based): the runs with index % N == K-1");
   sweep->add_flag("--quiet", sweep_opts.quiet, "no progress line, even on a terminal (the final table is printed)");
   sweep->add_flag("--retry-failed", sweep_opts.retry_failed, "run the failed runs of a previous invocation again");
+  sweep->add_option("--workers", sweep_opts.workers,
+                    "threads (default): the runs of a backend that runs in threads (riccati) fly in worker "
+                    "threads of this process, sharing the controller design of equal designs, the others "
+                    "(ipopt) in child processes; processes: every run in a child process `quadmpc run`. "
+                    "The same sweep.csv either way");
   sweep->add_option("--logs", sweep_opts.logs,
                     "full (default): every run folder keeps log.csv, summary.json and scenario.resolved.yaml; "
                     "none: no log.csv (sweep.csv is the same either way)");

@@ -38,7 +38,7 @@ std::vector<design::PositionHalfplane> halfplanes_facing(const Scenario& s, doub
 }
 
 template <int NX>
-BasicControllerDesign<NX> design_controller(const Scenario& s, const KeyLocations& where) {
+BasicControllerDesign<NX> shared_design(const Scenario& s, const KeyLocations& where) {
   QUADMPC_MODEL_TYPES(NX);
   if (model_states(s.controller.model) != NX)
     throw std::invalid_argument("design_controller<" + std::to_string(NX) + "> for controller.model: " +
@@ -85,7 +85,16 @@ BasicControllerDesign<NX> design_controller(const Scenario& s, const KeyLocation
   d.x_lb(state_index::kPhi) = d.x_lb(state_index::kTheta) = -c.max_tilt;
   d.x_ub(state_index::kPhi) = d.x_ub(state_index::kTheta) = c.max_tilt;
   d.inflation = obstacles::inflation(s.vehicle.radius, c.obstacle_margin);
+  d.terminal_level = c.stage2_terminal_level;
+  return d;
+}
 
+template <int NX>
+BasicControllerDesign<NX> design_controller(const Scenario& s, const KeyLocations& where,
+                                            const BasicControllerDesign<NX>& shared) {
+  QUADMPC_MODEL_TYPES(NX);
+  BasicControllerDesign<NX> d = shared;
+  const auto& c = s.controller;
   StateVector s_r = StateVector::Zero();
   s_r.template head<3>() = s.goal_position;
   if constexpr (NX == kFullStates) s_r(state_index::kPsi) = s.goal_yaw;
@@ -93,7 +102,6 @@ BasicControllerDesign<NX> design_controller(const Scenario& s, const KeyLocation
       s_r, InputVector::Zero(), d.dare.K, c.max_tilt, d.u_lb, d.u_ub,
       halfplanes_facing(s, d.inflation, s.goal_position.head<2>()));
   d.terminal_at_goal = design::largest_terminal_level(d.dare.P, rows);
-  d.terminal_level = c.stage2_terminal_level;
   if (c.stage2_terminal_level > d.terminal_at_goal.c_max) {
     std::ostringstream msg;
     msg.precision(6);
@@ -103,6 +111,26 @@ BasicControllerDesign<NX> design_controller(const Scenario& s, const KeyLocation
     throw where.error("controller.stage2.terminal_level", msg.str());
   }
   return d;
+}
+
+template <int NX>
+BasicControllerDesign<NX> design_controller(const Scenario& s, const KeyLocations& where) {
+  return design_controller<NX>(s, where, shared_design<NX>(s, where));
+}
+
+std::string design_key(const Scenario& s) {
+  Scenario k = s;  // every key that shared_design does not read, set to one value
+  k.name = "design";
+  k.seed = 0;
+  k.duration = 1.0;
+  k.start_position = Vector3::Zero();
+  k.goal_position = Vector3::Zero();
+  k.goal_tolerance = 1.0;
+  k.obstacles.clear();
+  k.wind = WindConfig{};
+  k.plant = PlantConfig{};
+  k.forest = ForestConfig{};
+  return to_yaml(k);
 }
 
 template <int NX>
@@ -143,7 +171,10 @@ mpc::BasicMpcModel<NX> mpc_model(const BasicControllerDesign<NX>& d, const Contr
 
 #define QUADMPC_DESIGN_INSTANTIATE(NX)                                                                    \
   template StateMatrixN<NX> state_weight<NX>(const Weights&);                                          \
+  template BasicControllerDesign<NX> shared_design<NX>(const Scenario&, const KeyLocations&);           \
   template BasicControllerDesign<NX> design_controller<NX>(const Scenario&, const KeyLocations&);       \
+  template BasicControllerDesign<NX> design_controller<NX>(const Scenario&, const KeyLocations&,        \
+                                                           const BasicControllerDesign<NX>&);          \
   template planner::PlannerSettings planner_settings(const Scenario&, const BasicControllerDesign<NX>&); \
   template mpc::BasicMpcModel<NX> mpc_model(const BasicControllerDesign<NX>&, const ControllerConfig&);
 QUADMPC_DESIGN_INSTANTIATE(kPaperStates)

@@ -31,6 +31,14 @@ std::unique_ptr<BasicQpSolver<NX>> make_solver(SolverKind kind, const SolverSett
   }
   return nullptr;
 }
+bool runs_in_threads(SolverKind kind) {
+  switch (kind) {
+    case SolverKind::kIpopt: return false;
+    case SolverKind::kRiccati: return true;
+  }
+  return false;
+}
+
 template std::unique_ptr<BasicQpSolver<kPaperStates>> make_solver(SolverKind, const SolverSettings&);
 template std::unique_ptr<BasicQpSolver<kFullStates>> make_solver(SolverKind, const SolverSettings&);
 

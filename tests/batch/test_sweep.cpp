@@ -7,10 +7,14 @@
 #include <chrono>
 #include <csignal>
 #include <map>
+#include <optional>
 #include <random>
 #include <thread>
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "batch/batch_test_util.hpp"
 #include "quadmpc/app/sweep.hpp"
@@ -298,6 +302,149 @@ TEST(Sweep, AFailingRunGetsAnErrorRowAndTheOthersFinish) {
   ASSERT_EQ(retried.size(), 5u);
   EXPECT_EQ(retried[2][status], "error");
   EXPECT_EQ(retried[2][error], t[2][error]);
+}
+
+namespace {
+
+/// Every file of a sweep folder that a run wrote, by path under DIR, wall-clock figures blanked.
+std::map<std::string, std::string> sweep_files(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    const std::string rel = fs::relative(e.path(), dir).string();
+    if (rel == ".lock" || rel == "sweep.json") continue;
+    std::string text = slurp(e.path());
+    if (e.path().filename() == "summary.json") {
+      auto j = nlohmann::json::parse(text);
+      j.erase("wall_time_s");
+      j.erase("solve_time_ms");
+      text = j.dump(1);
+    } else if (e.path().filename() == "log.csv" || e.path().filename() == "sweep.csv") {
+      text = without_wall_clock(e.path());
+    }
+    files[rel] = text;
+  }
+  return files;
+}
+
+quadmpc::app::SweepPlan plan_of(const std::vector<std::string>& sets, std::optional<quadmpc::app::SeedRange> seeds = {}) {
+  quadmpc::app::SweepRequest req;
+  req.sets = sets;
+  req.seeds = seeds;
+  return quadmpc::app::plan_sweep(req);
+}
+
+}  // namespace
+
+TEST(Sweep, ThreadAndProcessWorkersWriteTheSameFiles) {
+  // riccati runs fly in threads, ipopt runs in child processes; one run fails in its design
+  // (terminal level above c_max: an error row whose text comes from the worker).
+  const auto plan = plan_of({"duration=1", "controller.solver=riccati,ipopt", "controller.stage2.terminal_level=0.01,1e6"},
+                            quadmpc::app::SeedRange{1, 2});
+  ASSERT_EQ(plan.runs.size(), 8u);
+  std::map<std::string, std::string> reference;
+  for (const auto workers : {quadmpc::app::SweepWorkers::kProcesses, quadmpc::app::SweepWorkers::kThreads}) {
+    for (const int jobs : {1, 2}) {
+      quadmpc::app::SweepOptions o;
+      o.out = fresh_dir("workers_" + std::to_string(static_cast<int>(workers)) + "_" + std::to_string(jobs));
+      o.jobs = jobs;
+      o.workers = workers;
+      o.executable = QUADMPC_BINARY;
+      const auto r = quadmpc::app::run_sweep(plan, o);
+      EXPECT_EQ(r.executed, 8);
+      const bool threads = workers == quadmpc::app::SweepWorkers::kThreads;
+      EXPECT_EQ(r.in_threads, threads ? 4 : 0);             // the riccati runs
+      EXPECT_EQ(r.designs_computed, threads ? 2u : 0u);     // one per terminal level, shared by the seeds
+      int ok = 0;
+      for (const auto& row : r.rows) ok += row.ok;
+      EXPECT_EQ(ok, 4);
+      EXPECT_FALSE(has_tmp(o.out));
+      const auto files = sweep_files(o.out);
+      EXPECT_EQ(files.size(), 4u * 3u + 4u + 1u);  // 4 run folders, 4 .error files, sweep.csv
+      if (reference.empty()) reference = files;
+      else EXPECT_EQ(files, reference) << "workers " << static_cast<int>(workers) << ", jobs " << jobs;
+    }
+  }
+  // The error row of a design failure names the key in the run's resolved scenario.
+  const std::string csv = reference["sweep.csv"];
+  EXPECT_NE(csv.find("scenario.resolved.yaml:"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("controller.stage2.terminal_level: terminal level above the largest safe level"), std::string::npos) << csv;
+}
+
+TEST(Sweep, StoppedBySignalKeepsWhatFinishedAndResumes) {
+  const auto plan = plan_of({"duration=3", "controller.stage1.horizon=8,10"}, quadmpc::app::SeedRange{1, 4});
+  for (const auto workers : {quadmpc::app::SweepWorkers::kThreads, quadmpc::app::SweepWorkers::kProcesses}) {
+    const std::string tag = std::to_string(static_cast<int>(workers));
+    quadmpc::app::SweepOptions o;
+    o.out = fresh_dir("stopped_" + tag);
+    o.jobs = 2;
+    o.workers = workers;
+    o.executable = QUADMPC_BINARY;
+    volatile std::sig_atomic_t stop = 0;
+    o.stop = &stop;
+    // As the CLI's handler would: SIGTERM once two runs finished, while others are in flight.
+    const auto r = quadmpc::app::run_sweep(plan, o, [&](const quadmpc::app::SweepProgress& p) {
+      if (p.done >= 2) stop = SIGTERM;
+    });
+    EXPECT_EQ(r.stopped_by, SIGTERM);
+    EXPECT_FALSE(has_tmp(o.out));
+    const auto kept = finished_runs(o.out);
+    EXPECT_GE(kept.size(), 2u);
+    EXPECT_LT(kept.size(), 8u) << "the stop came too late to test anything";
+    int ok = 0;
+    for (const auto& row : r.rows) {
+      ok += row.ok;
+      if (!row.ok)
+        EXPECT_TRUE(row.error == "not run" || row.error.starts_with("interrupted by signal 15")) << row.error;
+    }
+    EXPECT_EQ(ok, static_cast<int>(kept.size()));
+    // Resumed: the table of a sweep that was never stopped.
+    stop = 0;
+    const auto resumed = quadmpc::app::run_sweep(plan, o);
+    EXPECT_EQ(resumed.stopped_by, 0);
+    EXPECT_EQ(resumed.executed, 8 - static_cast<int>(kept.size()));
+    quadmpc::app::SweepOptions whole = o;
+    whole.out = fresh_dir("unstopped_" + tag);
+    whole.stop = nullptr;
+    quadmpc::app::run_sweep(plan, whole);
+    EXPECT_EQ(without_wall_clock(o.out / "sweep.csv"), without_wall_clock(whole.out / "sweep.csv"));
+  }
+}
+
+TEST(Sweep, SigintAndSigtermStopTheCommandWithTheirExitStatus) {
+  for (const auto& [sig, status] : std::vector<std::pair<int, int>>{{SIGINT, 130}, {SIGTERM, 143}}) {
+    const fs::path dir = fresh_dir("signal_" + std::to_string(sig));
+    fs::create_directories(work_dir());
+    const std::string err_path = (work_dir() / ("signal_" + std::to_string(sig) + ".err")).string();
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      const int out = ::open("/dev/null", O_WRONLY), errfd = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (out < 0 || errfd < 0 || ::dup2(out, 1) < 0 || ::dup2(errfd, 2) < 0) ::_exit(126);
+      ::execl(QUADMPC_BINARY, QUADMPC_BINARY, "sweep", source_path("scenarios/random_forest.yaml").c_str(), "--seeds",
+              "1..400", "--jobs", "2", "--logs", "none", "--quiet", "--out", dir.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    // Signal it once it is flying (a run finished), not while it is still planning.
+    int raw = 0;
+    for (int i = 0; i < 6000 && finished_runs(dir).empty() && ::waitpid(pid, &raw, WNOHANG) == 0; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (finished_runs(dir).empty()) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, nullptr, 0);
+      FAIL() << "no run finished in 60 s, or the sweep ended: " << slurp(err_path);
+    }
+    ::kill(pid, sig);
+    ASSERT_EQ(::waitpid(pid, &raw, 0), pid);
+    ASSERT_TRUE(WIFEXITED(raw)) << "killed by the signal instead of stopping";
+    EXPECT_EQ(WEXITSTATUS(raw), status);
+    const std::string err = slurp(err_path);
+    EXPECT_NE(err.find(sig == SIGINT ? "stopped by SIGINT" : "stopped by SIGTERM"), std::string::npos) << "signal " << sig << ": " << err;
+    EXPECT_NE(err.find("run the same command again to resume"), std::string::npos) << err;
+    EXPECT_FALSE(has_tmp(dir));
+    EXPECT_LT(finished_runs(dir).size(), 400u);
+    EXPECT_TRUE(fs::exists(dir / "sweep.csv"));
+  }
 }
 
 TEST(Sweep, ResumingWithADifferentCommandIsRefused) {

@@ -1,7 +1,10 @@
 #pragma once
 // `quadmpc sweep` and `quadmpc merge` (issue "Batch work"): the cartesian product of --set value
-// lists (and seeds), each run in a child process `quadmpc run` (Ipopt with Debian's sequential
-// MUMPS is not thread-safe, so workers are processes), with resumable, shardable output:
+// lists (and seeds), with resumable, shardable output. A run whose backend runs in threads
+// (riccati, solvers::runs_in_threads) flies in a worker thread of the sweep's process, with the
+// controller design shared by the runs of one design (sim::DesignCache); the others (Ipopt: its
+// sequential MUMPS is not thread-safe), and every run with --workers processes, fly in a child
+// process `quadmpc run`. Both kinds write the same files and give the same rows.
 //
 //   DIR/sweep.json                what the sweep is (axes, seeds, scenario hash, shard)
 //   DIR/sweep.csv                 one row per run of this shard, in index order
@@ -9,8 +12,9 @@
 //   DIR/runs/<run_id>.error       why a run failed (JSON), so a resume does not redo it
 //   DIR/runs/.tmp-<run_id>-<pid>/ a run in progress (removed when a sweep starts)
 //
-// A run is finished iff runs/<run_id>/ exists: the child writes into the .tmp folder and the
-// parent renames it after the child succeeded. Nothing here prints.
+// A run is finished iff runs/<run_id>/ exists: the worker writes into the .tmp folder and the
+// sweep renames it after the flight succeeded. Nothing here prints.
+#include <csignal>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -69,6 +73,7 @@ struct PlannedRun {
   std::string resolved_yaml;             ///< to_yaml of the run's scenario; empty if invalid
   std::string invalid_reason;            ///< the loader's error when the scenario is invalid
   std::string id;                        ///< hex64(fnv1a64(resolved_yaml)), or of the overrides
+  bool runs_in_threads = false;          ///< its backend may fly in a worker thread
 };
 
 /// The whole sweep, planned in the parent before any run starts.
@@ -128,9 +133,23 @@ struct SweepProgress {
   std::optional<double> remaining_s;  ///< from the mean time of the runs finished so far
 };
 
+/// Where the runs fly (`--workers`).
+enum class SweepWorkers {
+  kThreads,    ///< worker threads of this process where the backend allows, child processes otherwise
+  kProcesses,  ///< a child process `quadmpc run` per run (as before worker threads existed)
+};
+/// "threads" or "processes" (anything else: nullopt).
+std::optional<SweepWorkers> parse_sweep_workers(const std::string& text);
+
 struct SweepOptions {
   std::filesystem::path out;
-  int jobs = 1;                       ///< child processes at once
+  int jobs = 1;                       ///< runs at once (threads and child processes together)
+  SweepWorkers workers = SweepWorkers::kThreads;
+  /// When the pointee becomes a signal number (the CLI's SIGINT and SIGTERM handlers set it):
+  /// no run starts any more, the flights in progress are abandoned (a thread's at its next step,
+  /// a child by SIGTERM) and nothing of them is kept, sweep.csv is written from what finished,
+  /// and the result says stopped_by. Null: never.
+  const volatile std::sig_atomic_t* stop = nullptr;
   bool retry_failed = false;          ///< redo runs with a .error file
   std::filesystem::path executable;   ///< the quadmpc binary (default /proc/self/exe)
   LogFiles logs = LogFiles::kFull;    ///< what each run folder keeps (`--logs`); sweep.csv the same either way
@@ -140,6 +159,9 @@ struct SweepResult {
   std::vector<SweepRow> rows;         ///< this shard's runs, index order
   std::filesystem::path csv;
   int executed = 0;                   ///< runs started by this invocation
+  int in_threads = 0;                 ///< of those, flown in worker threads
+  std::size_t designs_computed = 0;   ///< shared designs the worker threads computed
+  int stopped_by = 0;                 ///< the signal that stopped the sweep (0: it ran to the end)
 };
 
 /// Runs (or resumes) the sweep into options.out and writes sweep.csv. One failing run never

@@ -68,6 +68,24 @@ std::vector<design::PositionHalfplane> halfplanes_facing(const Scenario& s, doub
 template <int NX = kStates>
 BasicControllerDesign<NX> design_controller(const Scenario& s, const KeyLocations& where = {});
 
+/// The part of the design that many flights share (a Monte Carlo over seeds, forests and winds):
+/// the model, weights, DARE, observer gain and covariances, bounds and inflation; everything
+/// but terminal_at_goal, which depends on the goal and the obstacles. It reads only the keys
+/// design_key keeps. Throws as design_controller does.
+template <int NX = kStates>
+BasicControllerDesign<NX> shared_design(const Scenario& s, const KeyLocations& where = {});
+
+/// The design of s from a shared part computed for any scenario with the same design_key:
+/// equal, field for field, to design_controller(s, where) (tests/sim/test_design_cache.cpp).
+template <int NX = kStates>
+BasicControllerDesign<NX> design_controller(const Scenario& s, const KeyLocations& where,
+                                            const BasicControllerDesign<NX>& shared);
+
+/// What shared_design depends on, as text: the resolved YAML of s with the keys of one flight
+/// (name, seed, duration, start, goal position and tolerance, obstacles, wind, plant, forest)
+/// set to fixed values. Two scenarios with the same key have the same shared design.
+std::string design_key(const Scenario& s);
+
 /// The MPC's data from a design and the scenario's controller settings (weights, bounds,
 /// horizons, soft penalty): what MpcController is built from.
 template <int NX>

@@ -63,4 +63,10 @@ using QpSolver = BasicQpSolver<kStates>;
 template <int NX = kStates>
 std::unique_ptr<BasicQpSolver<NX>> make_solver(SolverKind kind, const SolverSettings& settings);
 
+/// Whether solver objects of this backend may solve at the same time in threads of one process,
+/// each object used by one thread: riccati yes (all its state is its own workspace); ipopt no
+/// (Debian's sequential MUMPS is not thread-safe, see ipopt_solver.hpp). `quadmpc sweep` flies
+/// the runs of a backend that cannot in child processes.
+bool runs_in_threads(SolverKind kind);
+
 }  // namespace quadmpc::solvers
