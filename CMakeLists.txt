@@ -84,6 +84,9 @@ quadmpc_component(mpc DEPS quadmpc_ocp quadmpc_solvers)
 quadmpc_component(io DEPS nlohmann_json::nlohmann_json)
 quadmpc_component(sim DEPS quadmpc_mpc quadmpc_observer quadmpc_planner quadmpc_target quadmpc_wind quadmpc_plant quadmpc_model quadmpc_design quadmpc_scenario quadmpc_io)
 quadmpc_component(app DEPS quadmpc_sim nlohmann_json::nlohmann_json)
+# `quadmpc report` looks for scripts/report_figures next to the binary, then in this tree.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/app/report.cpp PROPERTIES
+                            COMPILE_DEFINITIONS QUADMPC_SOURCE_TREE="${PROJECT_SOURCE_DIR}")
 
 if(QUADMPC_FUZZ)
   add_executable(fuzz_scenario tests/fuzz/fuzz_scenario.cpp)

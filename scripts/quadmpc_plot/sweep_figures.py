@@ -41,6 +41,9 @@ def load(sweep_dir):
             run = os.path.join(sweep_dir, "runs", row["run_id"])
             if not os.path.isdir(run):
                 raise PlotError(run, "no such run folder (listed in sweep.csv with status ok)")
+            if not os.path.exists(os.path.join(run, "log.csv")) and os.path.exists(os.path.join(run, "summary.json")):
+                raise PlotError(os.path.join(run, "log.csv"), "no such file: the sweep ran with --logs none "
+                                "(`quadmpc report DIR` draws the figures of its summaries)")
             v.log = Log(os.path.join(run, "log.csv"), SWEEP_LOG_COLUMNS)
             v.scn = Scenario(os.path.join(run, "scenario.resolved.yaml"))
         variants.append(v)

@@ -19,6 +19,7 @@
 
 #include "quadmpc/app/bench.hpp"
 #include "quadmpc/app/profile.hpp"
+#include "quadmpc/app/report.hpp"
 #include "quadmpc/app/commands.hpp"
 #include "quadmpc/app/compare.hpp"
 #include "quadmpc/app/sweep.hpp"
@@ -226,6 +227,20 @@ int run_sweep(const SweepCliOptions& o) {
   if (plan.shard.n > 1) std::cout << " (shard " << plan.shard.k << "/" << plan.shard.n << " of " << plan.runs.size() << ")";
   std::cout << ", " << result.rows.size() - failed << " ok, " << failed << " failed; " << result.executed
             << " run now, " << resumed << " found from before\n";
+  return kExitOk;
+}
+
+int run_report(const std::string& dir, const std::string& out, bool no_figures) {
+  quadmpc::app::ReportOptions options;
+  options.out = out;
+  options.figures = !no_figures;
+  const auto r = quadmpc::app::write_report(dir, options);
+  std::cout << "report of " << r.runs << " runs in " << r.variants << " variant" << (r.variants == 1 ? "" : "s")
+            << ": wrote " << r.markdown.string() << ", " << r.json.string();
+  for (const auto& f : r.figures) std::cout << ", " << f.filename().string();
+  std::cout << "\n";
+  if (!r.figures_missing.empty() && !no_figures)
+    std::cerr << "quadmpc report: warning: no figures: " << r.figures_missing << "\n";
   return kExitOk;
 }
 
@@ -446,6 +461,18 @@ int main(int argc, char** argv) {
   bench->add_flag("--json", bench_opts.json, "one JSON object on stdout");
   bench->add_flag("--quiet", bench_opts.quiet, "no progress lines on stderr");
 
+  std::string report_dir, report_out;
+  bool report_no_figures = false;
+  CLI::App* report = app.add_subcommand(
+      "report", "One page for a whole sweep (or merged shards): per variant (each combination of the swept "
+                "keys' values) the runs, errors, goals reached, collisions, solver failures and fallbacks, and "
+                "min clearance, time to goal and solve time; DIR/report/report.md with PNG figures (min "
+                "clearance and time-to-goal histograms, goal rate against each numeric swept key; drawn by "
+                "scripts/report_figures with /usr/bin/python3 and matplotlib) and report.json.");
+  report->add_option("SWEEP_DIR", report_dir, "a folder written by quadmpc sweep or quadmpc merge")->required();
+  report->add_option("--out", report_out, "output folder (default: SWEEP_DIR/report)");
+  report->add_flag("--no-figures", report_no_figures, "report.md and report.json only, no PNG figures");
+
   CommonOptions profile_opts;
   quadmpc::app::ProfileOptions profile_options;
   bool profile_json_out = false;
@@ -485,6 +512,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return run_run(run_opts, out_dir, quiet, run_logs);
     if (sweep->parsed()) return run_sweep(sweep_opts);
     if (merge->parsed()) return run_merge(merge_dirs, merge_out);
+    if (report->parsed()) return run_report(report_dir, report_out, report_no_figures);
     if (compare->parsed()) return run_compare(compare_opts);
     if (bench->parsed()) return run_bench(bench_opts);
     if (profile->parsed()) return run_profile(profile_opts, profile_options, profile_json_out);

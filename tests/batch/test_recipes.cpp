@@ -27,6 +27,20 @@ TEST(Recipes, GnuParallelShardsMergeToTheUnshardedTable) {
   fs::remove_all(sharded);
 }
 
+TEST(Recipes, MonteCarloAtScalePrintsItsFiguresAndTheReport) {
+  // The recipe of the 10,000-flight Monte Carlo, on 6 short flights.
+  const fs::path out = fresh_dir("recipe_scale");
+  const Result r = shell(source_path("scripts/monte_carlo_scale.sh") + " -n 6 -b " + std::string(QUADMPC_BINARY) +
+                         " -s 'duration=6' " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("flights 6: 6 ok, 0 errors"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("overhead ratio wall x jobs / sum = "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("collisions 0 (in 0 flights); goal reached "), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(out / "report" / "report.md"));
+  EXPECT_FALSE(fs::exists(out / "runs" / rows(out / "sweep.csv")[1][0] / "log.csv"));  // summaries only
+  fs::remove_all(out);
+}
+
 TEST(Recipes, SlurmJobArrayOnALocalCluster) {
   const char* opt_in = std::getenv("QUADMPC_TEST_SLURM");
   if (!opt_in || std::string(opt_in) != "1") GTEST_SKIP() << "opt-in: QUADMPC_TEST_SLURM=1 (needs slurm-wlm and munge, root)";
