@@ -697,7 +697,12 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepOptions& options,
     row.resumed = resumed[i];
     if (fs::is_directory(final_dir(r))) {
       try {
-        row.summary = nlohmann::json::parse(io::read_file(final_dir(r) / "summary.json"));
+        // Only what sweep.csv shows: a table of many runs stays small (about 1 KB per run).
+        const auto summary = nlohmann::json::parse(io::read_file(final_dir(r) / "summary.json"));
+        row.summary = nlohmann::json::object();
+        for (const auto& m : sweep_metric_columns())
+          if (const auto it = summary.find(m); it != summary.end()) row.summary[m] = *it;
+        if (const auto it = summary.find("solve_time_ms"); it != summary.end()) row.summary["solve_time_ms"] = *it;
         row.ok = true;
       } catch (const std::exception&) {
         row.error = "runs/" + r.id + "/summary.json is unreadable";

@@ -157,7 +157,12 @@ bool DenseQpSolver::factorize(const QpVector& sigma, const Flags& pinned, double
   if (!K_.allFinite()) return false;
   delta_ = delta;
   pinned_ = pinned;
+  // The loop's target problem keeps its matrix and active set from step to step (only the
+  // right-hand side moves with the wind estimate): the same K, the same factors.
+  if (factored_size_ == N && std::equal(K_.data(), K_.data() + N * N, factored_.data())) return true;
   lu_.compute(K_);
+  factored_ = K_;
+  factored_size_ = N;
   return true;
 }
 

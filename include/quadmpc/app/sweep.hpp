@@ -115,7 +115,7 @@ struct SweepRow {
   std::uint64_t seed = 0;
   bool ok = false;
   std::string error;          ///< one line, empty when ok
-  nlohmann::json summary;     ///< the run's summary.json (null on error)
+  nlohmann::json summary;     ///< the metric columns' keys of the run's summary.json (null on error)
   bool resumed = false;       ///< finished (or failed) before this invocation
 };
 

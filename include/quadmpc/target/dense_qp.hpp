@@ -120,6 +120,8 @@ class DenseQpSolver {
   double delta_ = 0.0;
   Flags pinned_;
   Eigen::PartialPivLU<KktMatrix> lu_;
+  KktMatrix factored_;     ///< the matrix lu_ holds the factors of
+  int factored_size_ = -1;  ///< its size (-1: nothing factored yet)
   KktVector rhs_, sol_, res_, corr_;
   // The last accepted active set (for warm_active_set); prev_n_ = -1: none yet.
   int prev_n_ = -1, prev_m_ = -1;
