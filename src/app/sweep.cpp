@@ -9,6 +9,7 @@
 #include <csignal>
 #include <cstring>
 #include <deque>
+#include <exception>
 #include <map>
 #include <mutex>
 #include <set>
@@ -304,12 +305,12 @@ SweepPlan plan_sweep(const SweepRequest& request) {
     if (total > kMaxRuns) throw InputError("--set", 0, 0, "", "too many runs (at most 1000000)");
   }
 
-  std::map<std::string, int> index_of_id;
-  std::vector<std::size_t> digit(plan.axes.size(), 0);  // mixed-radix counter, axis 0 slowest
   const std::size_t seeds_count = plan.seeds ? plan.seeds->last - plan.seeds->first + 1 : 1;
-  for (std::size_t index = 0; index < total; ++index) {
-    PlannedRun run;
+  plan.runs.resize(total);
+  auto plan_one = [&](std::size_t index) {
+    PlannedRun& run = plan.runs[index];
     run.index = static_cast<int>(index);
+    std::vector<std::size_t> digit(plan.axes.size(), 0);  // mixed-radix digits, axis 0 slowest
     std::size_t rest = index / seeds_count;
     for (int a = static_cast<int>(plan.axes.size()) - 1; a >= 0; --a) {
       digit[a] = rest % plan.axes[a].values.size();
@@ -346,12 +347,34 @@ SweepPlan plan_sweep(const SweepRequest& request) {
       for (const auto& o : run.overrides) key += "\n--set " + o;
       run.id = hex64(fnv1a64(key));
     }
+  };
+  // Resolving the scenarios is most of the planning (about 0.3 ms a run): spread over threads,
+  // each run written by one thread only; the plan is the same at any count.
+  const std::size_t threads = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(1, request.threads)), 1, total);
+  if (threads == 1) {
+    for (std::size_t index = 0; index < total; ++index) plan_one(index);
+  } else {
+    std::vector<std::exception_ptr> failures(threads);
+    std::vector<std::thread> pool;
+    for (std::size_t t = 0; t < threads; ++t)
+      pool.emplace_back([&, t] {
+        try {
+          for (std::size_t index = t; index < total; index += threads) plan_one(index);
+        } catch (...) {
+          failures[t] = std::current_exception();
+        }
+      });
+    for (auto& th : pool) th.join();
+    for (const auto& f : failures)
+      if (f) std::rethrow_exception(f);
+  }
+  std::map<std::string, int> index_of_id;
+  for (const PlannedRun& run : plan.runs) {
     const auto [it, fresh] = index_of_id.emplace(run.id, run.index);
     if (!fresh)
       throw InputError("--set", 0, 0, "",
                        "runs " + std::to_string(it->second) + " and " + std::to_string(run.index) +
                            " of the sweep resolve to the same scenario (expected distinct values on each axis)");
-    plan.runs.push_back(std::move(run));
   }
   return plan;
 }

@@ -187,6 +187,7 @@ int run_sweep(const SweepCliOptions& o) {
   request.sets = o.common.sets;
   if (!o.seeds.empty()) request.seeds = quadmpc::app::parse_seed_range(o.seeds);
   if (!o.shard.empty()) request.shard = quadmpc::app::parse_shard(o.shard);
+  request.threads = o.jobs > 0 ? o.jobs : available_cores();
   const auto plan = quadmpc::app::plan_sweep(request);
   quadmpc::app::SweepOptions options;
   options.out = o.out.empty() ? plan.default_out() : std::filesystem::path(o.out);

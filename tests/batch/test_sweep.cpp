@@ -84,8 +84,18 @@ TEST(SweepPlan, ProductOrderFirstAxisSlowestSeedsInnermost) {
     EXPECT_EQ(plan.runs[i].id.size(), 16u);
     EXPECT_EQ(plan.runs[i].id, quadmpc::app::hex64(quadmpc::app::fnv1a64(plan.runs[i].resolved_yaml)));
   }
-  // The same request plans the same ids; shards partition the indices.
+  // The same request plans the same ids, at any number of planning threads; shards partition
+  // the indices.
   EXPECT_EQ(quadmpc::app::plan_sweep(req).runs[5].id, plan.runs[5].id);
+  req.threads = 3;
+  const auto threaded = quadmpc::app::plan_sweep(req);
+  ASSERT_EQ(threaded.runs.size(), plan.runs.size());
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    EXPECT_EQ(threaded.runs[i].resolved_yaml, plan.runs[i].resolved_yaml);
+    EXPECT_EQ(threaded.runs[i].overrides, plan.runs[i].overrides);
+  }
+  EXPECT_EQ(threaded.description(), plan.description());
+  req.threads = 1;
   req.shard = {2, 3};
   const auto shard = quadmpc::app::plan_sweep(req);
   EXPECT_TRUE(shard.in_shard(1) && shard.in_shard(4) && shard.in_shard(7));

@@ -56,6 +56,7 @@ struct SweepRequest {
   std::vector<std::string> sets;   ///< raw --set arguments, in order
   std::optional<SeedRange> seeds;
   Shard shard;
+  int threads = 1;                 ///< threads resolving the runs' scenarios (the plan is the same at any count)
 };
 
 /// A swept key and its values (YAML text, as given).
