@@ -35,17 +35,23 @@ std::optional<double> number(const std::string& cell) {
   return v;
 }
 
+/// The p-quantile of the samples, null when there are none.
+nlohmann::json quantile(const std::vector<double>& v, double p) {
+  return v.empty() ? nlohmann::json(nullptr) : nlohmann::json(percentile(v, p));
+}
+
 /// The figures of a group of rows (a variant, or every run).
 struct Group {
   int runs = 0, ok = 0, reached = 0, collision_runs = 0, collisions = 0;
   int solver_failures = 0, solver_failure_runs = 0, fallbacks = 0, fallback_runs = 0;
   std::vector<double> clearance, time_to_goal, solve_p50, solve_p95, solve_max;
-  std::vector<std::string> notable;  ///< runs that failed, collided or missed the goal (text)
+  int notable_runs = 0;               ///< runs that failed, collided or missed the goal
+  std::vector<std::string> notable;  ///< the first kNotableKept of them (text)
 
-  nlohmann::json json(bool with_samples) const {
+  nlohmann::json json() const {
     auto stats = [](const std::vector<double>& v, std::initializer_list<std::pair<const char*, double>> qs) {
       nlohmann::json j = nlohmann::json::object();
-      for (const auto& [name, p] : qs) j[name] = v.empty() ? nlohmann::json(nullptr) : nlohmann::json(percentile(v, p));
+      for (const auto& [name, p] : qs) j[name] = quantile(v, p);
       return j;
     };
     nlohmann::json j;
@@ -64,10 +70,11 @@ struct Group {
     j["min_clearance_m"]["runs"] = clearance.size();
     j["time_to_goal_s"] = stats(time_to_goal, {{"min", 0.0}, {"median", 0.5}, {"p95", 0.95}, {"max", 1.0}});
     j["time_to_goal_s"]["runs"] = time_to_goal.size();
-    j["solve_time_ms"] = {{"median_of_p50", solve_p50.empty() ? nlohmann::json(nullptr) : nlohmann::json(percentile(solve_p50, 0.5))},
-                          {"p95_of_p95", solve_p95.empty() ? nlohmann::json(nullptr) : nlohmann::json(percentile(solve_p95, 0.95))},
-                          {"max", solve_max.empty() ? nlohmann::json(nullptr) : nlohmann::json(percentile(solve_max, 1.0))}};
-    if (with_samples) j["samples"] = {{"min_clearance_m", clearance}, {"time_to_goal_s", time_to_goal}};
+    j["solve_time_ms"] = {{"median_of_p50", quantile(solve_p50, 0.5)},
+                          {"p95_of_p95", quantile(solve_p95, 0.95)},
+                          {"max", quantile(solve_max, 1.0)}};
+    j["samples"] = {{"min_clearance_m", clearance}, {"time_to_goal_s", time_to_goal}};
+    j["notable_runs"] = notable_runs;
     j["notable"] = notable;
     return j;
   }
@@ -168,6 +175,7 @@ nlohmann::json sweep_report(const fs::path& sweep_dir) {
       const std::string& id = cells[col["run_id"]];
       const std::string seed = cells[col["seed"]];
       if (cells[col["status"]] != "ok") {
+        ++G.notable_runs;
         if (G.notable.size() < kNotableKept) G.notable.push_back("run " + id + " (seed " + seed + "): error: " + cells[col["error"]]);
         continue;
       }
@@ -188,6 +196,7 @@ nlohmann::json sweep_report(const fs::path& sweep_dir) {
       if (const auto v = number(cells[col["solve_time_p50_ms"]])) G.solve_p50.push_back(*v);
       if (const auto v = number(cells[col["solve_time_p95_ms"]])) G.solve_p95.push_back(*v);
       if (const auto v = number(cells[col["solve_time_max_ms"]])) G.solve_max.push_back(*v);
+      if (collisions > 0 || !reached) ++G.notable_runs;
       if ((collisions > 0 || !reached) && G.notable.size() < kNotableKept)
         G.notable.push_back("run " + id + " (seed " + seed + "): " + (collisions > 0 ? std::to_string(collisions) + " collisions" : "") +
                             (collisions > 0 && !reached ? ", " : "") + (!reached ? "goal not reached" : "") +
@@ -205,7 +214,7 @@ nlohmann::json sweep_report(const fs::path& sweep_dir) {
   nlohmann::json variants = nlohmann::json::array();
   for (std::size_t v = 0; v < groups.size(); ++v) {
     if (groups[v].runs == 0) continue;  // a shard's sweep.csv holds some variants only
-    nlohmann::json j = groups[v].json(true);
+    nlohmann::json j = groups[v].json();
     std::string label;
     nlohmann::json values = nlohmann::json::object();
     for (std::size_t a = 0; a < axis_keys.size(); ++a) {
@@ -217,7 +226,7 @@ nlohmann::json sweep_report(const fs::path& sweep_dir) {
     variants.push_back(j);
   }
   report["variants"] = variants;
-  report["all"] = all.json(true);
+  report["all"] = all.json();
   return report;
 }
 
@@ -272,9 +281,8 @@ std::string report_markdown(const nlohmann::json& r, const std::vector<std::stri
       if (v["notable"].empty()) continue;
       o << "- " << markdown_cell(v["label"].get<std::string>()) << ":\n";
       for (const auto& n : v["notable"]) o << "  - " << markdown_cell(n.get<std::string>()) << "\n";
-      const int listed = static_cast<int>(v["notable"].size());
-      const int total = v["errors"].get<int>() + v["ok"].get<int>() - v["reached_goal"].get<int>();
-      if (listed >= static_cast<int>(kNotableKept) && total > listed) o << "  - (the first " << listed << " listed)\n";
+      const int listed = static_cast<int>(v["notable"].size()), total = v["notable_runs"].get<int>();
+      if (total > listed) o << "  - (the first " << listed << " of " << total << " listed)\n";
     }
   }
   return o.str();

@@ -565,7 +565,7 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepOptions& options,
     Child c;
     c.run = i;
     c.tmp = tmp_dir(r);
-    c.stderr_path = runs_dir / (".tmp-" + r.id + "-" + std::to_string(parent) + ".stderr");
+    c.stderr_path = c.tmp.string() + ".stderr";
     fs::create_directories(c.tmp);
     const fs::path scenario_file = c.tmp / "scenario.resolved.yaml";
     io::write_file_atomic(scenario_file, r.resolved_yaml);
@@ -630,7 +630,6 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepOptions& options,
   std::condition_variable wake_workers, wake_sweep;
   std::deque<ThreadRun> queue, finished;
   bool closing = false;
-  int in_threads = 0;
   std::atomic<int> cancel{0};
   sim::DesignCache designs;
   std::vector<std::thread> workers;
@@ -669,7 +668,7 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepOptions& options,
     }
     wake_workers.notify_one();
     ++result.executed;
-    ++in_threads;
+    ++result.in_threads;
     ++progress.running;
   };
 
@@ -706,7 +705,6 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepOptions& options,
     throw;
   }
   stop_workers();
-  result.in_threads = in_threads;
   result.designs_computed = designs.computed();
 
   // The table, from what is on disk: the same whether this invocation ran the runs or found them.
@@ -738,6 +736,7 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepOptions& options,
       }
     } else {
       row.error = interrupted[i].empty() ? "not run" : interrupted[i];
+      row.recorded = false;
     }
     result.rows.push_back(std::move(row));
   }

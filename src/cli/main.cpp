@@ -187,11 +187,12 @@ int run_sweep(const SweepCliOptions& o) {
   request.sets = o.common.sets;
   if (!o.seeds.empty()) request.seeds = quadmpc::app::parse_seed_range(o.seeds);
   if (!o.shard.empty()) request.shard = quadmpc::app::parse_shard(o.shard);
-  request.threads = o.jobs > 0 ? o.jobs : available_cores();
+  const int jobs = o.jobs > 0 ? o.jobs : available_cores();
+  request.threads = jobs;
   const auto plan = quadmpc::app::plan_sweep(request);
   quadmpc::app::SweepOptions options;
   options.out = o.out.empty() ? plan.default_out() : std::filesystem::path(o.out);
-  options.jobs = o.jobs > 0 ? o.jobs : available_cores();
+  options.jobs = jobs;
   options.retry_failed = o.retry_failed;
   options.logs = log_files(o.logs);
   if (const auto w = quadmpc::app::parse_sweep_workers(o.workers)) options.workers = *w;
@@ -214,7 +215,7 @@ int run_sweep(const SweepCliOptions& o) {
   for (const auto& r : result.rows) {
     failed += !r.ok;
     resumed += r.resumed;
-    finished += r.ok || (r.error != "not run" && r.error.find("not recorded") == std::string::npos);  // on disk
+    finished += r.recorded;
   }
   if (result.stopped_by != 0) {
     const char* name = result.stopped_by == SIGINT ? "SIGINT" : result.stopped_by == SIGTERM ? "SIGTERM" : "a signal";

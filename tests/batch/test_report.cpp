@@ -83,6 +83,7 @@ TEST(Report, FiguresPerVariantAreThoseOfTheSweepTable) {
   EXPECT_EQ(failing["label"], "controller.stage1.horizon=5, controller.stage2.terminal_level=1e6");
   EXPECT_EQ(failing["errors"], 3);
   ASSERT_EQ(failing["notable"].size(), 3u);
+  EXPECT_EQ(failing["notable_runs"], 3);
   EXPECT_NE(failing["notable"][0].get<std::string>().find("terminal level above the largest safe level"), std::string::npos);
   EXPECT_EQ(report["variants"][0]["errors"], 0);
   EXPECT_EQ(report["all"]["runs"], 12);

@@ -404,8 +404,10 @@ TEST(Sweep, StoppedBySignalKeepsWhatFinishedAndResumes) {
     int ok = 0;
     for (const auto& row : r.rows) {
       ok += row.ok;
-      if (!row.ok)
+      EXPECT_EQ(row.recorded, row.ok) << row.error;  // no run fails here: what is on disk finished
+      if (!row.ok) {
         EXPECT_TRUE(row.error == "not run" || row.error.starts_with("interrupted by signal 15")) << row.error;
+      }
     }
     EXPECT_EQ(ok, static_cast<int>(kept.size()));
     // Resumed: the table of a sweep that was never stopped.

@@ -118,6 +118,7 @@ struct SweepRow {
   std::string error;          ///< one line, empty when ok
   nlohmann::json summary;     ///< the metric columns' keys of the run's summary.json (null on error)
   bool resumed = false;       ///< finished (or failed) before this invocation
+  bool recorded = true;       ///< finished or failed on disk (false: not run, or interrupted and not recorded)
 };
 
 /// CSV text of the rows (header included); null metrics are empty cells, booleans true/false,
