@@ -1,6 +1,9 @@
 #include "quadmpc/mpc/controller.hpp"
 
+#include <stdexcept>
+
 #include "quadmpc/mpc/mpc_controller.hpp"
+#include "quadmpc/mpc/nmpc_controller.hpp"
 
 namespace quadmpc::mpc {
 
@@ -36,9 +39,15 @@ ControlOutput BasicLqrController<NX>::step(const BasicControlInput<NX>& in) {
 template <int NX>
 std::unique_ptr<BasicController<NX>> make_controller(ControllerKind kind, const BasicMpcModel<NX>& model,
                                                      std::type_identity_t<std::unique_ptr<solvers::BasicQpSolver<NX>>> solver,
-                                                     const solvers::SolverSettings& settings) {
+                                                     const solvers::SolverSettings& settings,
+                                                     const NmpcSettings* nmpc) {
   switch (kind) {
     case ControllerKind::kLqr: return std::make_unique<BasicLqrController<NX>>(model);
+    case ControllerKind::kNmpc:
+      if constexpr (NX == kFullStates) {
+        if (nmpc) return std::make_unique<NmpcController>(model, *nmpc, std::move(solver), settings);
+      }
+      throw std::invalid_argument("make_controller: the nmpc controller needs the full model and its settings");
     case ControllerKind::kMpc: break;
   }
   return std::make_unique<BasicMpcController<NX>>(model, std::move(solver), settings);
@@ -49,7 +58,7 @@ std::unique_ptr<BasicController<NX>> make_controller(ControllerKind kind, const 
   template class BasicLqrController<NX>;                                                           \
   template std::unique_ptr<BasicController<NX>> make_controller(                                   \
       ControllerKind, const BasicMpcModel<NX>&, std::unique_ptr<solvers::BasicQpSolver<NX>>,       \
-      const solvers::SolverSettings&);
+      const solvers::SolverSettings&, const NmpcSettings*);
 QUADMPC_CONTROLLER_INSTANTIATE(kPaperStates)
 QUADMPC_CONTROLLER_INSTANTIATE(kFullStates)
 #undef QUADMPC_CONTROLLER_INSTANTIATE

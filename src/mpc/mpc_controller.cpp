@@ -122,12 +122,9 @@ void BasicMpcController<NX>::shift_into_warm_start(const OcpQp& qp) {
 }
 
 template <int NX>
-ControlOutput BasicMpcController<NX>::step(const ControlInput& in) {
-  ControlOutput out;
-  build(in, qp_);
-  shift_into_warm_start(qp_);
-  out.result = solver_->solve(qp_, have_warm_ ? &warm_ : nullptr, solution_);
-  out.solve_time_total_ms = out.result.solve_time_ms;
+bool BasicMpcController<NX>::solve_once(const OcpSolution* start, ControlOutput& out) {
+  out.result = solver_->solve(qp_, start, solution_);
+  out.solve_time_total_ms += out.result.solve_time_ms;
   bool ok = usable(qp_, solution_, out.result);
   if (!ok) ++out.failed_solves;
   if (!ok && qp_.terminal.active) {
@@ -138,6 +135,29 @@ ControlOutput BasicMpcController<NX>::step(const ControlInput& in) {
     out.solve_time_total_ms += out.result.solve_time_ms;
     ok = usable(qp_, solution_, out.result);
     if (!ok) ++out.failed_solves;
+  }
+  return ok;
+}
+
+template <int NX>
+ControlOutput BasicMpcController<NX>::step(const ControlInput& in) {
+  ControlOutput out;
+  build(in, qp_);
+  shift_into_warm_start(qp_);
+  linearize(in, have_warm_ ? &warm_ : nullptr, qp_);
+  bool ok = solve_once(have_warm_ ? &warm_ : nullptr, out);
+  // Further SQP iterations (nonlinear MPC): relinearise about the last solution and solve again
+  // from it. A later QP that fails leaves the last usable solution (and its result) in place.
+  for (int it = 1; ok && it < iterations(); ++it) {
+    warm_ = solution_;
+    have_warm_ = true;
+    const solvers::SolveResult kept = out.result;
+    linearize(in, &warm_, qp_);
+    if (!solve_once(&warm_, out)) {
+      solution_ = warm_;
+      out.result = kept;
+      break;
+    }
   }
   if (ok) {
     out.u = solution_.u[0];

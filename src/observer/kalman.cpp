@@ -91,7 +91,7 @@ void BasicKalmanFilter<NX>::reset(const StateVector& y0) {
 
 template <int NX>
 void BasicKalmanFilter<NX>::update(const InputVector& u_prev, const StateVector& y) {
-  const AugmentedVector predicted = model_.A * z_ + model_.B * u_prev;
+  const AugmentedVector predicted = model_.predict(z_, u_prev);
   const ProcessCovariance P_pred = model_.A * P_ * model_.A.transpose() + W_;
   const ObserverGainMatrix PCt = P_pred * model_.C.transpose();
   const MeasurementCovariance S = model_.C * PCt + V_;

@@ -133,7 +133,7 @@ void BasicLuenbergerObserver<NX>::reset(const StateVector& y0) {
 
 template <int NX>
 void BasicLuenbergerObserver<NX>::update(const InputVector& u_prev, const StateVector& y) {
-  const AugmentedVector predicted = model_.A * z_ + model_.B * u_prev;
+  const AugmentedVector predicted = model_.predict(z_, u_prev);
   z_ = predicted + Lf_ * (y - model_.C * predicted);
 }
 

@@ -241,6 +241,19 @@ void validate_located(const Scenario& s, const std::string& source, const Locati
     check.fail("goal.yaw", "yaw goal without a yaw state (expected 0 unless controller.model is full, got " +
                                format_double(s.goal_yaw) + ")");
 
+  // The nonlinear MPC flies the 12-state rigid body: the full model's observer, target and
+  // terminal cost, and thrust that the model itself tilts.
+  if (s.controller.type == ControllerKind::kNmpc) {
+    if (s.controller.model != ControllerModel::kFull)
+      check.fail(check.located("controller.model") ? "controller.model" : "controller.type",
+                 "the nmpc controller needs the 12-state model (expected controller.model: full, got " +
+                     std::string(enum_name(s.controller.model)) + ")");
+    if (s.controller.tilt_compensation)
+      check.fail("controller.tilt_compensation",
+                 "tilt compensation with the nmpc controller, whose nonlinear model tilts the thrust itself "
+                 "(expected false with controller.type: nmpc, got true)");
+  }
+
   // The number of control steps, at the key the user set (duration first).
   if (!(s.control_steps() <= static_cast<double>(kMaxControlSteps))) {
     const std::string key = check.located("duration") || !check.located("controller.dt") ? "duration" : "controller.dt";

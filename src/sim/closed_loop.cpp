@@ -8,6 +8,8 @@
 #include <cmath>
 
 #include "quadmpc/common/random.hpp"
+#include "quadmpc/model/nonlinear_model.hpp"
+#include "quadmpc/mpc/nmpc_controller.hpp"
 #include "quadmpc/obstacles/convexify.hpp"
 #include "quadmpc/observer/estimator.hpp"
 #include "quadmpc/planner/obstacle_planner.hpp"
@@ -60,10 +62,23 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
     faults = wrapped.get();
     solver = std::move(wrapped);
   }
+  // The nonlinear MPC predicts with the rigid body; so does its observer, with the gain of the
+  // linear design, so that the wind estimate is the one that makes that prediction right.
+  const bool nonlinear = cfg.type == ControllerKind::kNmpc;
+  const mpc::NmpcSettings nmpc{design.params, cfg.dt, cfg.nmpc.substeps, cfg.nmpc.iterations};
   const std::unique_ptr<mpc::BasicController<NX>> controller =
-      mpc::make_controller(cfg.type, mpc_model(design, cfg), std::move(solver), settings);
+      mpc::make_controller(cfg.type, mpc_model(design, cfg), std::move(solver), settings, nonlinear ? &nmpc : nullptr);
+  observer::BasicAugmentedModel<NX> observer_model = observer::augment(design.discrete);
+  if constexpr (NX == kFullStates) {
+    if (nonlinear) {
+      observer_model.predict_state = [m = model::NonlinearModel(design.params, cfg.dt, cfg.nmpc.substeps)](
+                                         const StateVector& x, const InputVector& u, const DisturbanceVector& d) {
+        return m.step(x, u, d);
+      };
+    }
+  }
   const std::unique_ptr<observer::BasicEstimator<NX>> estimator =
-      observer::make_estimator(s.observer, observer::BasicEstimatorDesign<NX>{observer::augment(design.discrete), design.observer.L,
+      observer::make_estimator(s.observer, observer::BasicEstimatorDesign<NX>{observer_model, design.observer.L,
                                                                               design.process_covariance,
                                                                               design.measurement_covariance});
   const std::unique_ptr<wind::WindModel> wind =
@@ -131,7 +146,23 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
     lap(profile.planner);
 
     // 4. Target for the current goal and the estimated wind; 5. the terminal level about it.
-    const target::BasicTargetResult<NX> tr = selector.select(plan.goal_W, row.d_hat, s.goal_yaw);
+    target::BasicTargetResult<NX> tr = selector.select(plan.goal_W, row.d_hat, s.goal_yaw);
+    if constexpr (NX == kFullStates) {
+      // The nonlinear MPC's target: the rigid body at rest at the selected position under the
+      // estimated wind (the linear selector's tilt is a / g, the body's atan(a / g)).
+      if (nonlinear) {
+        // The target is exact when the trim is within the tilt and rotor bounds.
+        const model::HoverTrim trim = model::hover_trim(design.params, s.goal_yaw, row.d_hat);
+        tr.x_r.setZero();
+        tr.x_r.template head<3>() = plan.goal_W;
+        tr.x_r(state_index::kPhi) = trim.phi;
+        tr.x_r(state_index::kTheta) = trim.theta;
+        tr.x_r(state_index::kPsi) = s.goal_yaw;
+        tr.u_r = trim.u;
+        tr.exact = std::max(std::abs(trim.phi), std::abs(trim.theta)) <= cfg.max_tilt &&
+                   (trim.u.array() >= design.u_lb.array()).all() && (trim.u.array() <= design.u_ub.array()).all();
+      }
+    }
     row.x_ref = tr.x_r.template head<kPaperStates>();
     row.target_exact = tr.exact;
     lap(profile.target);

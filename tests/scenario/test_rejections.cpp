@@ -188,6 +188,18 @@ const std::vector<BadInput> kBadInputs = {
    "bad.yaml:2:8: goal.yaw: yaw goal without a yaw state (expected 0 unless controller.model is full, got 0.5)"},
   {"OverrideYawWithPaperModel", "{}", {"goal.yaw=0.5"},
    "--set:1:10: goal.yaw: yaw goal without a yaw state (expected 0 unless controller.model is full, got 0.5)"},
+  // controller.type: nmpc and controller.nmpc.*.
+  {"NmpcWithDefaultModel", "controller:\n  type: nmpc\n", {},
+   "bad.yaml:2:9: controller.type: the nmpc controller needs the 12-state model (expected controller.model: full, got paper)"},
+  {"NmpcWithPaperModel", "controller:\n  type: nmpc\n  model: paper\n", {},
+   "bad.yaml:3:10: controller.model: the nmpc controller needs the 12-state model (expected controller.model: full, got paper)"},
+  {"NmpcWithTiltCompensation", "controller:\n  type: nmpc\n  model: full\n  tilt_compensation: true\n", {},
+   "bad.yaml:4:22: controller.tilt_compensation: tilt compensation with the nmpc controller, whose nonlinear model tilts "
+   "the thrust itself (expected false with controller.type: nmpc, got true)"},
+  {"NmpcZeroSubsteps", "controller:\n  type: nmpc\n  model: full\n  nmpc:\n    substeps: 0\n", {},
+   "bad.yaml:5:15: controller.nmpc.substeps: out of range (expected 1 to 100, got 0)"},
+  {"OverrideNmpcIterations", "{}", {"controller.nmpc.iterations=1000"},
+   "--set:1:28: controller.nmpc.iterations: out of range (expected 1 to 100, got 1000)"},
   // Observer eigenvalues.
   {"EigenvalueOutsideUnitCircle",
    "observer:\n  eigenvalues: [-0.1, -0.1, -0.1, -0.03, -0.03, -0.03, 0.3, 0.3, 0.6, 1.2, -0.05, -0.05, -0.05]\n", {},

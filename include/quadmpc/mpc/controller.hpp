@@ -103,11 +103,15 @@ class BasicLqrController final : public BasicController<NX> {
 };
 using LqrController = BasicLqrController<kStates>;
 
+struct NmpcSettings;
+
 /// The controller controller.type names; `solver` is the QP backend of the controllers that
-/// solve QPs (the lqr controller ignores it).
+/// solve QPs (the lqr controller ignores it). The nmpc controller needs `nmpc` and the full
+/// model (std::invalid_argument otherwise).
 template <int NX>
 std::unique_ptr<BasicController<NX>> make_controller(ControllerKind kind, const BasicMpcModel<NX>& model,
                                                      std::type_identity_t<std::unique_ptr<solvers::BasicQpSolver<NX>>> solver,
-                                                     const solvers::SolverSettings& settings);
+                                                     const solvers::SolverSettings& settings,
+                                                     const NmpcSettings* nmpc = nullptr);
 
 }  // namespace quadmpc::mpc

@@ -14,12 +14,13 @@ inline constexpr int kMaxHorizon = 200;
 enum class ControllerKind {
   kMpc,  ///< the two-stage MPC (the paper's)
   kLqr,  ///< the LQR law about the selected target, no obstacle handling (a baseline)
+  kNmpc, ///< nonlinear MPC by real-time iteration on the 12-state rigid body (controller.nmpc.*)
 };
 
 template <>
 struct EnumNames<ControllerKind> {
-  static constexpr std::array<std::pair<std::string_view, ControllerKind>, 2> kNames{
-      {{"mpc", ControllerKind::kMpc}, {"lqr", ControllerKind::kLqr}}};
+  static constexpr std::array<std::pair<std::string_view, ControllerKind>, 3> kNames{
+      {{"mpc", ControllerKind::kMpc}, {"lqr", ControllerKind::kLqr}, {"nmpc", ControllerKind::kNmpc}}};
 };
 
 /// The controller's linear model (controller.model, docs/model.md).
@@ -64,6 +65,22 @@ struct Weights {
   }
 };
 
+/// The nonlinear MPC's keys (controller.nmpc.*, docs/model.md "Nonlinear MPC").
+struct NmpcConfig {
+  int substeps = 2;    ///< RK4 steps per control period in the prediction
+  int iterations = 1;  ///< Gauss-Newton SQP iterations per control period (1: the real-time iteration)
+
+  /// The controller.nmpc.* keys (common/fields.hpp).
+  template <class Archive, class Self>
+  static void fields(Archive& a, Self& n) {
+    a.integer("substeps", n.substeps,
+              {.check = Check::range(1, 100), .doc = "RK4 steps per control period in the nonlinear prediction"});
+    a.integer("iterations", n.iterations,
+              {.check = Check::range(1, 100),
+               .doc = "Gauss-Newton SQP iterations per control period, each one QP (1 is the real-time iteration)"});
+  }
+};
+
 struct ControllerConfig {
   ControllerKind type = ControllerKind::kMpc;
   ControllerModel model = ControllerModel::kPaper;
@@ -83,14 +100,17 @@ struct ControllerConfig {
   /// Divide the hover thrust by cos(phi_hat) cos(theta_hat) so a tilted vehicle still carries its
   /// weight as the linear model assumes (off in the paper; see docs/model.md, "Tilt compensation").
   bool tilt_compensation = false;
+  NmpcConfig nmpc;                   ///< controller.type: nmpc only
   FaultInjectionConfig fault_injection;  ///< off (fraction 0) unless a test asks for it
 
   /// The controller.* keys (common/fields.hpp).
   template <class Archive, class Self>
   static void fields(Archive& a, Self& c) {
     a.choice("type", c.type,
-             {.doc = "the controller: `mpc` (the two-stage MPC, the paper's) or `lqr` (u = u_r - K (x_hat - x_r) "
-                     "about the selected target, clipped to the rotor bounds, no obstacle handling: a baseline)"});
+             {.doc = "the controller: `mpc` (the two-stage MPC, the paper's), `lqr` (u = u_r - K (x_hat - x_r) "
+                     "about the selected target, clipped to the rotor bounds, no obstacle handling: a baseline) or "
+                     "`nmpc` (the two-stage MPC on the 12-state nonlinear rigid body by real-time iteration: "
+                     "needs controller.model: full; see controller.nmpc)"});
     a.choice("model", c.model,
              {.doc = "the linear model: `paper` (10 states, yaw dropped, the yaw torque held at zero) or `full` "
                      "(12 states with psi and r, the yaw torque free, the yaw regulated to goal.yaw; psi and r "
@@ -128,6 +148,7 @@ struct ControllerConfig {
               {.check = Check::range(1, 10000), .doc = "solver iteration limit per control step"});
     a.choice("tilt_compensation", c.tilt_compensation,
              {.doc = "divide the hover thrust by cos(phi_hat) cos(theta_hat) (not in the paper)"});
+    a.group("nmpc", c.nmpc, "nonlinear MPC (controller.type: nmpc)");
     a.group("fault_injection", c.fault_injection, "test aid: corrupted solves");
   }
 };

@@ -9,9 +9,10 @@
 
 namespace quadmpc::mpc {
 
-/// The two-stage MPC.
+/// The two-stage MPC. The nonlinear MPC (nmpc_controller.hpp) is this controller with the QP's
+/// dynamics rows relinearised about a trajectory before each of its SQP iterations.
 template <int NX>
-class BasicMpcController final : public BasicController<NX> {
+class BasicMpcController : public BasicController<NX> {
  public:
   QUADMPC_MODEL_TYPES(NX);
   using MpcModel = BasicMpcModel<NX>;
@@ -36,9 +37,22 @@ class BasicMpcController final : public BasicController<NX> {
   /// Replaces the backend (tests: fault injection).
   void set_solver(std::unique_ptr<QpSolver> solver) { solver_ = std::move(solver); }
 
+ protected:
+  /// The nonlinear MPC's hook: sets the dynamics rows of qp (A_k, B_k, b_k, k < N) by
+  /// linearising about `around` (x: N + 1 states, u: N inputs), or about a trajectory of its own
+  /// when `around` is null. The linear MPC keeps the rows build() wrote.
+  virtual void linearize(const ControlInput& in, const OcpSolution* around, OcpQp& qp) {
+    (void)in, (void)around, (void)qp;
+  }
+  /// QPs per control step: 1 for the linear MPC, whose QP is the problem itself.
+  virtual int iterations() const { return 1; }
+  const MpcModel& model() const { return model_; }
+
  private:
   bool usable(const OcpQp& qp, const OcpSolution& sol, const solvers::SolveResult& r) const;
   void shift_into_warm_start(const OcpQp& qp);
+  /// One QP of the step (with the terminal relaxation); true when its solution is usable.
+  bool solve_once(const OcpSolution* start, ControlOutput& out);
 
   MpcModel model_;
   std::unique_ptr<QpSolver> solver_;

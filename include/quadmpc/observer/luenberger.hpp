@@ -9,6 +9,7 @@
 // with L_f = A_aug^-1 L. Its error obeys e_k = (I - L_f C_aug) A_aug e_{k-1}, whose eigenvalues
 // are those of A_aug (I - L_f C_aug) = A_aug - L C_aug: exactly the placed ones.
 #include <complex>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,19 @@ struct BasicAugmentedModel {
   AugmentedMatrixN<NX> A;
   Eigen::Matrix<double, NX + kDisturbances, kInputs> B;
   Eigen::Matrix<double, NX, NX + kDisturbances> C;
+  /// The state prediction s+ = f(s, u, d) when it is not the linear A s + B u + B_d d: the
+  /// nonlinear MPC's observer predicts with the nonlinear model (docs/model.md, "Nonlinear MPC")
+  /// and corrects with the gain designed on the linear one. Empty: linear.
+  std::function<StateVectorN<NX>(const StateVectorN<NX>&, const InputVector&, const DisturbanceVector&)> predict_state;
+
+  /// z- = A z + B u, or [predict_state(s, u, d); d] (the wind is a random walk).
+  AugmentedVectorN<NX> predict(const AugmentedVectorN<NX>& z, const InputVector& u) const {
+    if (!predict_state) return A * z + B * u;
+    AugmentedVectorN<NX> out;
+    out.template head<NX>() = predict_state(z.template head<NX>(), u, z.template tail<kDisturbances>());
+    out.template tail<kDisturbances>() = z.template tail<kDisturbances>();
+    return out;
+  }
 };
 using AugmentedModel = BasicAugmentedModel<kStates>;
 template <int NX>

@@ -1,0 +1,63 @@
+// The nonlinear MPC in closed loop (controller.type: nmpc): the strong cross wind the linear MPC
+// cannot hold, the paper forest, and a yawed climb, on the same plant and logs as the linear MPC.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "quadmpc/scenario/loader.hpp"
+#include "quadmpc/sim/closed_loop.hpp"
+
+using namespace quadmpc;
+
+namespace {
+
+std::string scenario_path(const std::string& name) {
+  return std::string(QUADMPC_SOURCE_DIR) + "/scenarios/" + name + ".yaml";
+}
+
+sim::RunResult run_full(const std::string& name, std::vector<std::string> sets) {
+  sets.push_back("controller.model=full");
+  const Scenario s = load_scenario_file(scenario_path(name), sets);
+  return sim::run_closed_loop(s, sim::design_controller<kFullStates>(s));
+}
+
+}  // namespace
+
+TEST(NmpcLoop, HoldsTheNineMetrePerSecondSquaredCrossWind) {
+  // Holding 9 m/s^2 across needs a roll of atan(9 / 9.81) = 0.74 rad, within max_tilt 0.9; the
+  // linear model's trim a / g = 0.92 is not. The observer predicts with the nonlinear model, so
+  // its wind estimate converges to the true wind and the offset vanishes.
+  const auto r = run_full("constant_wind", {"controller.type=nmpc", "controller.max_tilt=0.9", "wind.acceleration=[0,9,0]"});
+  const auto& s = r.summary;
+  EXPECT_TRUE(s.reached_goal);
+  EXPECT_EQ(s.solver_failures, 0);
+  EXPECT_EQ(s.fallbacks, 0);
+  EXPECT_LE(s.max_tilt, 0.9 + 1e-6);
+  EXPECT_LT(s.steady_state_error, 0.01);  // [m], the last 2 s
+  EXPECT_LT(s.disturbance_estimate_error, 1e-6);
+  // At rest the roll is the nonlinear trim's.
+  EXPECT_NEAR(r.log.back().x_true(plant_index::kPhi), std::atan(9.0 / 9.81), 1e-4);
+}
+
+TEST(NmpcLoop, FliesThePaperForestAndTheYawedClimb) {
+  for (const std::string name : {"paper", "yaw_climb"}) {
+    const auto r = run_full(name, {"controller.type=nmpc"});
+    const auto& s = r.summary;
+    EXPECT_TRUE(s.reached_goal) << name;
+    EXPECT_EQ(s.collisions, 0) << name;
+    EXPECT_EQ(s.solver_failures, 0) << name;
+    EXPECT_EQ(s.fallbacks, 0) << name;
+    EXPECT_LT(s.final_position_error, 0.01) << name;
+  }
+}
+
+TEST(NmpcLoop, SameScenarioAndSeedSameLog) {
+  const std::vector<std::string> sets = {"controller.type=nmpc", "controller.tilt_compensation=false", "duration=4"};
+  const auto a = run_full("paper_wind_noise", sets), b = run_full("paper_wind_noise", sets);
+  ASSERT_EQ(a.log.size(), b.log.size());
+  for (std::size_t k = 0; k < a.log.size(); ++k) {
+    EXPECT_EQ(a.log[k].x_true, b.log[k].x_true) << k;
+    EXPECT_EQ(a.log[k].F, b.log[k].F) << k;
+  }
+}
