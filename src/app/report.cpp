@@ -44,7 +44,7 @@ nlohmann::json quantile(const std::vector<double>& v, double p) {
 struct Group {
   int runs = 0, ok = 0, reached = 0, collision_runs = 0, collisions = 0;
   int solver_failures = 0, solver_failure_runs = 0, fallbacks = 0, fallback_runs = 0;
-  std::vector<double> clearance, time_to_goal, solve_p50, solve_p95, solve_max;
+  std::vector<double> clearance, time_to_goal, tracking_cost, solve_p50, solve_p95, solve_max;
   int notable_runs = 0;               ///< runs that failed, collided or missed the goal
   std::vector<std::string> notable;  ///< the first kNotableKept of them (text)
 
@@ -70,6 +70,8 @@ struct Group {
     j["min_clearance_m"]["runs"] = clearance.size();
     j["time_to_goal_s"] = stats(time_to_goal, {{"min", 0.0}, {"median", 0.5}, {"p95", 0.95}, {"max", 1.0}});
     j["time_to_goal_s"]["runs"] = time_to_goal.size();
+    j["tracking_cost_m2s"] = stats(tracking_cost, {{"median", 0.5}, {"p95", 0.95}, {"max", 1.0}});
+    j["tracking_cost_m2s"]["runs"] = tracking_cost.size();
     j["solve_time_ms"] = {{"median_of_p50", quantile(solve_p50, 0.5)},
                           {"p95_of_p95", quantile(solve_p95, 0.95)},
                           {"max", quantile(solve_max, 1.0)}};
@@ -193,6 +195,8 @@ nlohmann::json sweep_report(const fs::path& sweep_dir) {
       G.fallback_runs += fallbacks > 0;
       if (const auto c = number(cells[col["min_clearance"]])) G.clearance.push_back(*c);
       if (const auto t = number(cells[col["time_to_goal"]]); t && reached) G.time_to_goal.push_back(*t);
+      if (const auto it = col.find("tracking_cost"); it != col.end())  // sweeps before it was a column lack it
+        if (const auto v = number(cells[it->second])) G.tracking_cost.push_back(*v);
       if (const auto v = number(cells[col["solve_time_p50_ms"]])) G.solve_p50.push_back(*v);
       if (const auto v = number(cells[col["solve_time_p95_ms"]])) G.solve_p95.push_back(*v);
       if (const auto v = number(cells[col["solve_time_max_ms"]])) G.solve_max.push_back(*v);
@@ -248,25 +252,28 @@ std::string report_markdown(const nlohmann::json& r, const std::vector<std::stri
   }
   o << ".\n\n";
   o << "| variant | runs | errors | goal reached | collisions (runs) | solver failures (runs) | fallbacks (runs) | "
-       "min clearance [m] min / p5 / median | time to goal [s] median / p95 / max | solve time [ms] p50 / p95 / max |\n";
-  o << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+       "min clearance [m] min / p5 / median | time to goal [s] median / p95 / max | tracking cost [m^2 s] median / p95 | "
+       "solve time [ms] p50 / p95 / max |\n";
+  o << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   auto row = [&](const std::string& label, const nlohmann::json& g) {
     const auto& c = g["min_clearance_m"];
     const auto& t = g["time_to_goal_s"];
     const auto& s = g["solve_time_ms"];
+    const auto& j = g["tracking_cost_m2s"];
     o << "| " << markdown_cell(label) << " | " << g["runs"] << " | " << g["errors"] << " | " << g["reached_goal"] << " ("
       << fixed(100.0 * g["goal_rate"].get<double>(), 1) << " %) | " << g["collisions"] << " (" << g["collision_runs"]
       << ") | " << g["solver_failures"] << " (" << g["solver_failure_runs"] << ") | " << g["fallbacks"] << " ("
       << g["fallback_runs"] << ") | " << fixed(c["min"], 3) << " / " << fixed(c["p5"], 3) << " / " << fixed(c["median"], 3)
       << " | " << fixed(t["median"], 2) << " / " << fixed(t["p95"], 2) << " / " << fixed(t["max"], 2) << " | "
-      << fixed(s["median_of_p50"], 3) << " / " << fixed(s["p95_of_p95"], 3) << " / " << fixed(s["max"], 3) << " |\n";
+      << fixed(j["median"], 2) << " / " << fixed(j["p95"], 2) << " | " << fixed(s["median_of_p50"], 3) << " / " << fixed(s["p95_of_p95"], 3) << " / " << fixed(s["max"], 3) << " |\n";
   };
   for (const auto& v : r["variants"]) row(v["label"].get<std::string>(), v);
   if (r["variants"].size() > 1) row("**all runs**", r["all"]);
   o << "\nGoal reached counts the runs whose distance to the goal fell below `goal.tolerance`; a run that ended in an "
        "error counts as not reached. Min clearance is each run's smallest distance from the vehicle to an obstacle "
        "surface inflated by the vehicle radius (negative: a collision), over the runs with obstacles; time to goal is "
-       "over the runs that reached it; solve time is the median over the runs of each run's median solve, the 95th "
+       "over the runs that reached it; tracking cost is each run's integral of the squared distance to the goal, over "
+       "the runs that finished; solve time is the median over the runs of each run's median solve, the 95th "
        "percentile of the runs' 95th percentiles, and the largest solve (wall clock).\n";
 
   o << "\n## Figures\n\n";

@@ -393,7 +393,7 @@ const std::vector<std::string>& sweep_metric_columns() {
       "min_clearance", "collisions", "max_tilt", "max_yaw", "solver_failures", "fallbacks",
       "solve_time_mean_ms", "solve_time_p50_ms", "solve_time_p95_ms", "solve_time_max_ms",
       "wall_time_s", "steps", "stage2_start_time", "disturbance_estimate_error", "state_estimate_rmse",
-      "hover_position_error_rms", "wind_estimate_error_rms"};
+      "hover_position_error_rms", "wind_estimate_error_rms", "tracking_cost"};
   return c;
 }
 

@@ -108,6 +108,7 @@ nlohmann::json summary_json(const Summary& s) {
   j["steps_to_goal"] = s.steps_to_goal >= 0 ? nlohmann::json(s.steps_to_goal) : nlohmann::json(nullptr);
   j["final_position_error"] = s.final_position_error;
   j["steady_state_error"] = s.steady_state_error;
+  j["tracking_cost"] = s.tracking_cost;
   j["min_clearance"] = number_or_null(s.min_clearance);
   j["collisions"] = s.collisions;
   j["max_tilt"] = s.max_tilt;
@@ -165,6 +166,7 @@ void FlightRecorder::record(const LogRow& row, const StepFacts& facts) {
   if (row.soft_violation > 1e-6) ++sum.soft_violation_steps;
   solve_times_.push_back(row.solve_time_ms);
   const double pos_err = (x.head<3>() - goal_W_).norm();
+  sum.tracking_cost += dt_ * pos_err * pos_err;
   if (!sum.reached_goal && pos_err < goal_tolerance_) {
     sum.reached_goal = true;
     sum.time_to_goal = row.t;

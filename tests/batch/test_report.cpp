@@ -47,7 +47,7 @@ TEST(Report, FiguresPerVariantAreThoseOfTheSweepTable) {
   for (const auto& v : report["variants"]) {
     // The same figures, counted here from the rows of this variant.
     int runs = 0, ok = 0, reached = 0, collisions = 0, failures = 0;
-    std::vector<double> clearance, ttg;
+    std::vector<double> clearance, ttg, cost;
     for (std::size_t i = 1; i < t.size(); ++i) {
       const auto& r = t[i];
       if (r[horizon] != v["values"]["controller.stage1.horizon"] || r[level] != v["values"]["controller.stage2.terminal_level"])
@@ -59,6 +59,7 @@ TEST(Report, FiguresPerVariantAreThoseOfTheSweepTable) {
       collisions += std::stoi(r[column(h, "collisions")]);
       failures += std::stoi(r[column(h, "solver_failures")]);
       clearance.push_back(std::stod(r[column(h, "min_clearance")]));
+      cost.push_back(std::stod(r[column(h, "tracking_cost")]));
       if (r[column(h, "reached_goal")] == "true") ttg.push_back(std::stod(r[column(h, "time_to_goal")]));
     }
     EXPECT_EQ(v["runs"], runs);
@@ -76,6 +77,14 @@ TEST(Report, FiguresPerVariantAreThoseOfTheSweepTable) {
       std::sort(clearance.begin(), clearance.end());
       EXPECT_DOUBLE_EQ(v["min_clearance_m"]["median"].get<double>(), clearance[1]);  // 3 runs
       EXPECT_EQ(v["samples"]["time_to_goal_s"].size(), ttg.size());
+    }
+    if (cost.empty()) {
+      EXPECT_TRUE(v["tracking_cost_m2s"]["median"].is_null());
+    } else {
+      std::sort(cost.begin(), cost.end());
+      EXPECT_DOUBLE_EQ(v["tracking_cost_m2s"]["median"].get<double>(), cost[1]);  // 3 runs
+      EXPECT_DOUBLE_EQ(v["tracking_cost_m2s"]["max"].get<double>(), cost[2]);
+      EXPECT_GT(cost[0], 0.0);
     }
   }
   // The failing variant: 3 errors, listed with their run ids; the others fly.

@@ -135,7 +135,8 @@ TEST(Sweep, SameTableInTheSameOrderAtOneAndTwoJobs) {
       "reached_goal", "time_to_goal", "steps_to_goal", "final_position_error", "steady_state_error", "min_clearance",
       "collisions", "max_tilt", "max_yaw", "solver_failures", "fallbacks", "solve_time_mean_ms", "solve_time_p50_ms",
       "solve_time_p95_ms", "solve_time_max_ms", "wall_time_s", "steps", "stage2_start_time",
-      "disturbance_estimate_error", "state_estimate_rmse", "hover_position_error_rms", "wind_estimate_error_rms"};
+      "disturbance_estimate_error", "state_estimate_rmse", "hover_position_error_rms", "wind_estimate_error_rms",
+      "tracking_cost"};
   EXPECT_EQ(t[0], expected_head);
   const std::vector<std::pair<std::string, std::string>> order{{"5", "1"}, {"5", "2"}, {"10", "1"}, {"10", "2"}};
   for (int i = 0; i < 4; ++i) {

@@ -141,7 +141,7 @@ TEST(Cli, RunWritesTheThreeFilesAndTheResolvedScenarioReproducesIt) {
   for (const char* key : {"reached_goal", "time_to_goal", "final_position_error", "min_clearance", "collisions",
                           "max_tilt", "max_yaw", "solver_failures", "fallbacks", "solve_time_ms", "wall_time_s",
                           "steps", "stage2_start_time", "disturbance_estimate_error", "state_estimate_rmse", "hover_position_error_rms",
-                          "wind_estimate_error_rms", "tail_window_s", "name",
+                          "wind_estimate_error_rms", "tail_window_s", "tracking_cost", "name",
                           "seed"})
     EXPECT_TRUE(summary.contains(key)) << key;
   EXPECT_EQ(summary["steps"], 30);

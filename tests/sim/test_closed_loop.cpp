@@ -39,10 +39,14 @@ TEST(ClosedLoop, PaperForestWithoutDisturbance) {
   EXPECT_TRUE(s.stage2_start_time.has_value());
   // The summary agrees with the log it was computed from.
   EXPECT_DOUBLE_EQ(s.max_yaw, max_abs(r, plant_index::kPsi));
+  double cost = 0.0;  // the integral of the squared distance to the goal, from the log's states
   for (const auto& row : r.log) {
     EXPECT_TRUE(row.F.allFinite());
     EXPECT_GE(row.F.minCoeff(), 0.0);
+    cost += 0.1 * (row.x_true.head<3>() - Vector3(10.0, 0.0, 1.0)).squaredNorm();
   }
+  EXPECT_NEAR(s.tracking_cost, cost, 1e-9 * cost);
+  EXPECT_GT(s.tracking_cost, 100.0 * 0.1);  // [m^2 s] at least the first step's 10 m away
 }
 
 TEST(ClosedLoop, PaperForestWithWindAndNoise) {

@@ -59,6 +59,7 @@ struct Summary {
   int steps_to_goal = -1;
   double final_position_error = 0.0;    ///< [m]
   double steady_state_error = 0.0;      ///< max |p - goal| over the last 2 s [m]
+  double tracking_cost = 0.0;           ///< sum over steps of dt |p - goal|^2: the integral of the squared distance to the goal [m^2 s]
   double min_clearance = 0.0;           ///< [m]
   int collisions = 0;                   ///< steps with negative clearance
   double max_tilt = 0.0;                ///< max |phi|, |theta| [rad]
