@@ -31,11 +31,13 @@ mkdir -p "$out"
 linear='{model: full, type: mpc, tilt_compensation: true}'
 nonlinear='{model: full, type: nmpc, tilt_compensation: false}'
 
-echo "1. Shipped scenarios: linear MPC as shipped | nonlinear MPC"
+echo "1. Shipped scenarios: linear MPC (as shipped; the nmpc_* ones with tilt compensation) | nonlinear MPC"
 printf "  %-22s %-44s %s\n" scenario "mpc: goal, collisions, final error, max tilt" "nmpc: goal, collisions, final error, max tilt, p50 solve"
 for f in "$root"/scenarios/*.yaml; do
   name=$(basename "$f" .yaml)
-  "$quadmpc" run "$f" --quiet --logs none --out "$out/shipped/$name-mpc"
+  as_linear=(--set controller.type=mpc)
+  grep -q '^  type: nmpc' "$f" && as_linear+=(--set controller.tilt_compensation=true)
+  "$quadmpc" run "$f" --quiet --logs none --out "$out/shipped/$name-mpc" "${as_linear[@]}"
   "$quadmpc" run "$f" --quiet --logs none --out "$out/shipped/$name-nmpc" \
     --set controller.model=full --set controller.type=nmpc --set controller.tilt_compensation=false
   /usr/bin/env python3 - "$name" "$out/shipped/$name-mpc/summary.json" "$out/shipped/$name-nmpc/summary.json" <<'EOF'

@@ -54,6 +54,11 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
   // The components, as the scenario names them.
   solvers::SolverSettings settings;
   settings.max_iterations = cfg.max_iterations;
+  // The nonlinear MPC's QP changes with every relinearisation, and Ipopt's interior point warm
+  // start is far off the central path of the new QP (on scenarios/nmpc_cross_wind.yaml at
+  // t = 0.1 s: 296 iterations warm against 35 cold): the Ipopt backend solves its QPs cold. The
+  // riccati backend keeps its warm start, whose bad starts it detects and drops itself.
+  if (cfg.type == ControllerKind::kNmpc && cfg.solver == SolverKind::kIpopt) settings.warm_start = false;
   std::unique_ptr<solvers::BasicQpSolver<NX>> solver = solvers::make_solver<NX>(cfg.solver, settings);
   const solvers::BasicFaultInjectingSolver<NX>* faults = nullptr;
   if (cfg.fault_injection.fraction > 0.0) {
