@@ -68,7 +68,7 @@ quadmpc_component(plant)
 quadmpc_component(model DEPS quadmpc_plant)
 quadmpc_component(design DEPS ${SLICOT_LIBRARY} ${LAPACK_LIBRARIES} gfortran)
 quadmpc_component(ocp)
-quadmpc_component(solvers SUBDIRS riccati DEPS quadmpc_ocp PkgConfig::IPOPT)
+quadmpc_component(solvers SUBDIRS riccati DEPS quadmpc_ocp quadmpc_model PkgConfig::IPOPT)
 # The riccati IPM once more for the full model (12 states, src/solvers/riccati/settings.hpp):
 # its blocks keep fixed sizes, the paper model's copy above is untouched.
 file(GLOB _riccati_full_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/solvers/riccati/*.cpp)

@@ -264,6 +264,9 @@ struct CompareCliOptions {
 struct BenchCliOptions {
   CommonOptions common;
   quadmpc::app::BenchOptions bench;
+  std::string controller = "mpc";  ///< mpc: the QP backends; nmpc: RTI against the linear MPC and the NLP
+  int nlp_problems = 20;
+  std::vector<std::string> given;  ///< the options on the command line (set after parsing)
   bool json = false, quiet = false;
 };
 
@@ -286,6 +289,23 @@ int run_bench(const BenchCliOptions& o) {
   }
   std::function<void(const std::string&)> progress;
   if (!o.quiet) progress = [](const std::string& line) { std::cerr << "bench: " << line << "\n"; };
+  const auto given = [&](const std::string& opt) { return std::find(o.given.begin(), o.given.end(), opt) != o.given.end(); };
+  if (o.controller == "nmpc") {
+    for (const char* opt : {"--qps", "--repeats", "--ipopt-repeats", "--ipopt-runs", "--cold", "--slowest"})
+      if (given(opt))
+        throw quadmpc::InputError(opt, 0, 0, "", "not a figure of the nonlinear MPC's bench (expected it without "
+                                                 "--controller nmpc, or --horizons, --runs, --nlp-problems, --json, --quiet)");
+    quadmpc::app::NmpcBenchOptions n;
+    n.horizons = o.bench.horizons;
+    if (given("--runs")) n.runs = o.bench.end_to_end_repeats;
+    n.nlp_problems = o.nlp_problems;
+    const auto report = quadmpc::app::run_nmpc_bench(loaded.scenario, n, progress);
+    if (o.json) std::cout << quadmpc::app::nmpc_bench_json(report).dump(2) << "\n";
+    else std::cout << quadmpc::app::nmpc_bench_text(report);
+    return kExitOk;
+  }
+  if (given("--nlp-problems"))
+    throw quadmpc::InputError("--nlp-problems", 0, 0, "", "a figure of the nonlinear MPC's bench (expected --controller nmpc with it)");
   const auto report = quadmpc::app::run_bench(loaded.scenario, o.bench, progress);
   if (o.json) std::cout << quadmpc::app::bench_json(report).dump(2) << "\n";
   else std::cout << quadmpc::app::bench_text(report);
@@ -460,6 +480,15 @@ int main(int argc, char** argv) {
   bench->add_option("--slowest", bench_opts.bench.slowest,
                     "slowest recorded QPs listed per horizon (default 5; the JSON has every QP)")
       ->check(CLI::NonNegativeNumber);
+  bench->add_option("--controller", bench_opts.controller,
+                    "mpc (default): the QP backends as above; nmpc: the nonlinear MPC (real-time iteration) "
+                    "beside the linear MPC on the scenario at each horizon (per-step wall time of the whole "
+                    "controller step over a warm-up and --runs timed runs, default 3), and the full NLP solved "
+                    "by Ipopt on --nlp-problems problems recorded from the RTI run")
+      ->check(CLI::IsMember({"mpc", "nmpc"}));
+  bench->add_option("--nlp-problems", bench_opts.nlp_problems,
+                    "--controller nmpc: RTI problems per horizon solved again as the full NLP (default 20)")
+      ->check(CLI::PositiveNumber);
   bench->add_flag("--json", bench_opts.json, "one JSON object on stdout");
   bench->add_flag("--quiet", bench_opts.quiet, "no progress lines on stderr");
 
@@ -516,7 +545,12 @@ int main(int argc, char** argv) {
     if (merge->parsed()) return run_merge(merge_dirs, merge_out);
     if (report->parsed()) return run_report(report_dir, report_out, report_no_figures);
     if (compare->parsed()) return run_compare(compare_opts);
-    if (bench->parsed()) return run_bench(bench_opts);
+    if (bench->parsed()) {
+      for (const char* opt : {"--qps", "--repeats", "--ipopt-repeats", "--runs", "--ipopt-runs", "--cold", "--slowest",
+                              "--nlp-problems"})
+        if (bench->count(opt) > 0) bench_opts.given.push_back(opt);
+      return run_bench(bench_opts);
+    }
     if (profile->parsed()) return run_profile(profile_opts, profile_options, profile_json_out);
     if (schema->parsed()) {
       std::cout << (schema_markdown ? quadmpc::scenario_key_table() : quadmpc::scenario_json_schema());

@@ -123,7 +123,7 @@ void BasicMpcController<NX>::shift_into_warm_start(const OcpQp& qp) {
 
 template <int NX>
 bool BasicMpcController<NX>::solve_once(const OcpSolution* start, ControlOutput& out) {
-  out.result = solver_->solve(qp_, start, solution_);
+  out.result = solve_problem(qp_, start, solution_);
   out.solve_time_total_ms += out.result.solve_time_ms;
   bool ok = usable(qp_, solution_, out.result);
   if (!ok) ++out.failed_solves;
@@ -131,7 +131,7 @@ bool BasicMpcController<NX>::solve_once(const OcpSolution* start, ControlOutput&
     // The terminal set can be out of reach from far away: keep the terminal cost, drop the set.
     qp_.terminal.active = false;
     out.terminal_relaxed = true;
-    out.result = solver_->solve(qp_, nullptr, solution_);
+    out.result = solve_problem(qp_, nullptr, solution_);
     out.solve_time_total_ms += out.result.solve_time_ms;
     ok = usable(qp_, solution_, out.result);
     if (!ok) ++out.failed_solves;

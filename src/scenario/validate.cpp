@@ -248,6 +248,10 @@ void validate_located(const Scenario& s, const std::string& source, const Locati
       check.fail(check.located("controller.model") ? "controller.model" : "controller.type",
                  "the nmpc controller needs the 12-state model (expected controller.model: full, got " +
                      std::string(enum_name(s.controller.model)) + ")");
+    if (s.controller.nmpc.solver == NmpcSolver::kIpopt && s.controller.nmpc.iterations != 1)
+      check.fail("controller.nmpc.iterations",
+                 "SQP iterations with the Ipopt NLP solver, which iterates to convergence (expected 1 with "
+                 "controller.nmpc.solver: ipopt, got " + std::to_string(s.controller.nmpc.iterations) + ")");
     if (s.controller.tilt_compensation)
       check.fail("controller.tilt_compensation",
                  "tilt compensation with the nmpc controller, whose nonlinear model tilts the thrust itself "

@@ -70,7 +70,7 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
   // The nonlinear MPC predicts with the rigid body; so does its observer, with the gain of the
   // linear design, so that the wind estimate is the one that makes that prediction right.
   const bool nonlinear = cfg.type == ControllerKind::kNmpc;
-  const mpc::NmpcSettings nmpc{design.params, cfg.dt, cfg.nmpc.substeps, cfg.nmpc.iterations};
+  const mpc::NmpcSettings nmpc{design.params, cfg.dt, cfg.nmpc.substeps, cfg.nmpc.iterations, cfg.nmpc.solver};
   const std::unique_ptr<mpc::BasicController<NX>> controller =
       mpc::make_controller(cfg.type, mpc_model(design, cfg), std::move(solver), settings, nonlinear ? &nmpc : nullptr);
   observer::BasicAugmentedModel<NX> observer_model = observer::augment(design.discrete);
@@ -188,7 +188,9 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
     in.regions = plan.regions;
     in.stage2 = plan.stage2;
     in.terminal_level = row.terminal_level;
+    const Clock::time_point step_start = Clock::now();
     const mpc::ControlOutput out = controller->step(in);
+    row.controller_time_ms = 1e3 * std::chrono::duration<double>(Clock::now() - step_start).count();
     lap(profile.controller);
     profile.solver += 1e-3 * out.solve_time_total_ms;
     row.solver_status = out.result.status;

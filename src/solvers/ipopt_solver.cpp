@@ -9,11 +9,12 @@
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 
+#include "solvers/ipopt_common.hpp"
 #include "solvers/ipopt_tnlp.hpp"
 
 namespace quadmpc::solvers {
 
-namespace {
+namespace internal {
 
 const char* ipopt_status_name(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
@@ -63,6 +64,14 @@ std::mutex& mumps_mutex() {
   static std::mutex m;
   return m;
 }
+
+}  // namespace internal
+
+namespace {
+
+using internal::ipopt_status_name;
+using internal::map_status;
+using internal::mumps_mutex;
 
 template <int NX>
 class IpoptSolver final : public BasicQpSolver<NX> {

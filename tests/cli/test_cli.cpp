@@ -266,6 +266,43 @@ TEST(Cli, BenchPrintsFiguresForEveryBackendAndRejectsBadInput) {
             "steps, got 500)\n");
 }
 
+TEST(Cli, BenchComparesTheNonlinearMpcWithTheLinearOneAndTheFullNlp) {
+  // A 3 s flight in the 9 m/s^2 cross wind at N = 30: both controllers' step times, and three RTI
+  // problems solved again as the full NLP by Ipopt, which is slower than the RTI step. (At N = 10
+  // the NLP of step 10 is infeasible, its terminal set out of reach of the rigid body: the bench
+  // lists it under "not solved".)
+  const std::string scenario = std::string(QUADMPC_SOURCE_DIR) + "/scenarios/nmpc_cross_wind.yaml";
+  const Result r = run("bench " + scenario + " --controller nmpc --set duration=3 --horizons 30 --runs 1 "
+                       "--nlp-problems 3 --json --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["horizons"].size(), 1u);
+  const auto& h = j["horizons"][0];
+  EXPECT_EQ(h["horizon"], 30);
+  for (const char* c : {"mpc_step", "rti_step"}) {
+    EXPECT_EQ(h[c]["steps"], 30) << c;
+    EXPECT_GT(h[c]["median_us"].get<double>(), 0.0) << c;
+    EXPECT_GE(h[c]["max_us"].get<double>(), h[c]["p95_us"].get<double>()) << c;
+  }
+  EXPECT_EQ(h["nlp"]["problems"], 3);
+  EXPECT_EQ(h["nlp"]["solved"], 3) << h["nlp"]["unsolved"];
+  EXPECT_GT(h["nlp"]["nlp_over_rti_median"].get<double>(), 1.0);
+  EXPECT_LT(h["nlp"]["max_u0_difference"].get<double>(), 10.0);  // [N], finite and within the rotor range
+  const Result t = run("bench " + scenario + " --controller nmpc --set duration=2 --horizons 10 --runs 1 --nlp-problems 2");
+  ASSERT_EQ(t.status, 0) << t.err;
+  for (const char* s : {"linear MPC step", "RTI step", "RTI / MPC", "full NLP by Ipopt", "NLP / RTI"})
+    EXPECT_NE(t.out.find(s), std::string::npos) << s;
+  // Options of the other bench: one line, exit 2.
+  for (const std::string bad : {"bench --controller nmpc --cold", "bench --controller nmpc --qps 3",
+                                "bench --nlp-problems 3", "bench --controller fast"}) {
+    const Result b = run(bad);
+    EXPECT_EQ(b.status, 2) << bad;
+    EXPECT_EQ(lines(b.err), 1) << bad << ": " << b.err;
+    EXPECT_EQ(b.out, "") << bad;
+  }
+}
+
 namespace {
 
 /// Exit 2, exactly one line on stderr that contains `expected`, nothing on stdout.

@@ -198,6 +198,11 @@ const std::vector<BadInput> kBadInputs = {
    "the thrust itself (expected false with controller.type: nmpc, got true)"},
   {"NmpcZeroSubsteps", "controller:\n  type: nmpc\n  model: full\n  nmpc:\n    substeps: 0\n", {},
    "bad.yaml:5:15: controller.nmpc.substeps: out of range (expected 1 to 100, got 0)"},
+  {"NmpcIterationsWithIpopt", "controller:\n  type: nmpc\n  model: full\n  nmpc:\n    solver: ipopt\n    iterations: 3\n", {},
+   "bad.yaml:6:17: controller.nmpc.iterations: SQP iterations with the Ipopt NLP solver, which iterates to convergence "
+   "(expected 1 with controller.nmpc.solver: ipopt, got 3)"},
+  {"NmpcUnknownSolver", "controller:\n  nmpc:\n    solver: sqp\n", {},
+   "bad.yaml:3:13: controller.nmpc.solver: unknown value (expected rti or ipopt, got 'sqp')"},
   {"OverrideNmpcIterations", "{}", {"controller.nmpc.iterations=1000"},
    "--set:1:28: controller.nmpc.iterations: out of range (expected 1 to 100, got 1000)"},
   // Observer eigenvalues.

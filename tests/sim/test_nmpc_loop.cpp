@@ -61,3 +61,24 @@ TEST(NmpcLoop, SameScenarioAndSeedSameLog) {
     EXPECT_EQ(a.log[k].F, b.log[k].F) << k;
   }
 }
+
+TEST(NmpcLoop, IpoptNlpReferenceEqualsTheConvergedSqpAndHoldsTheCrossWind) {
+  // Step 0 of the cross wind (the same estimate, target and constraints for both): the SQP
+  // iterated to convergence and Ipopt's NLP solution give the same first input.
+  const std::vector<std::string> one_step = {"duration=0.1"};
+  auto sqp = one_step, nlp = one_step;
+  sqp.push_back("controller.nmpc.iterations=30");
+  nlp.push_back("controller.nmpc.solver=ipopt");
+  const auto a = run_full("nmpc_cross_wind", sqp), b = run_full("nmpc_cross_wind", nlp);
+  ASSERT_EQ(a.log.size(), 1u);
+  ASSERT_EQ(b.log.size(), 1u);
+  EXPECT_EQ(a.log[0].input_source, mpc::InputSource::kOptimal);
+  EXPECT_EQ(b.log[0].input_source, mpc::InputSource::kOptimal);
+  EXPECT_LT((a.log[0].F - b.log[0].F).cwiseAbs().maxCoeff(), 1e-5) << a.log[0].F.transpose() << " vs " << b.log[0].F.transpose();
+  // The reference flies the whole approach: the goal is held as by the RTI.
+  const auto r = run_full("nmpc_cross_wind", {"duration=10", "controller.nmpc.solver=ipopt"});
+  EXPECT_TRUE(r.summary.reached_goal);
+  EXPECT_EQ(r.summary.solver_failures, 0);
+  EXPECT_EQ(r.summary.fallbacks, 0);
+  EXPECT_LT(r.summary.steady_state_error, 0.01);
+}

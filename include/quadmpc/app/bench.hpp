@@ -129,3 +129,51 @@ std::string bench_text(const BenchReport& r);
 nlohmann::json bench_json(const BenchReport& r);
 
 }  // namespace quadmpc::app
+
+namespace quadmpc::app {
+
+/// `quadmpc bench --controller nmpc`: the nonlinear MPC (real-time iteration) beside the linear
+/// MPC on the same scenario at each horizon, and the full NLP solved to convergence by Ipopt on
+/// problems recorded from the RTI run. The linear MPC flies the scenario with controller.model
+/// full (its tilt compensation as the scenario sets it); the nonlinear one with
+/// tilt_compensation off. Each controller flies a warm-up run, then `runs` timed runs, in turn.
+struct NmpcBenchOptions {
+  std::vector<int> horizons{10, 30};  ///< both stage horizons set to each N in turn
+  int runs = 3;                       ///< timed closed-loop runs per controller (after a warm-up)
+  int nlp_problems = 20;              ///< RTI problems per horizon solved again as the full NLP
+};
+
+/// Per-step wall time of the controller's whole step (sim::LogRow::controller_time_ms) [us].
+struct StepTimes {
+  int steps = 0;
+  double median_us = 0.0, p95_us = 0.0, max_us = 0.0;  ///< over the steps of all timed runs
+  double first_step_us = 0.0;          ///< step 0 (median over the runs)
+  bool reached_goal = false;
+  int collisions = 0, solver_failures = 0, fallbacks = 0;
+  double final_position_error = 0.0;   ///< [m] (the last timed run)
+};
+
+struct NmpcHorizonBench {
+  int horizon = 0;
+  StepTimes mpc, rti;
+  double rti_over_mpc_median = 0.0;    ///< rti.median_us / mpc.median_us
+  int nlp_problems = 0, nlp_solved = 0;
+  TimingStats nlp;                     ///< Ipopt on the full NLP, started from the RTI's warm start [us]
+  IterationStats nlp_iterations;
+  double rti_at_nlp_steps_median_us = 0.0;  ///< the RTI's step time at the same steps [us]
+  double nlp_over_rti_median = 0.0;    ///< per problem, NLP time over that step's RTI time: median
+  double max_u0_difference = 0.0;      ///< largest |u0_RTI - u0_NLP| over the solved problems [N]
+  std::vector<std::string> nlp_unsolved;  ///< "step k: status (detail)" of each problem Ipopt did not solve
+};
+
+struct NmpcBenchReport {
+  std::string scenario;
+  std::vector<NmpcHorizonBench> horizons;
+};
+
+NmpcBenchReport run_nmpc_bench(const Scenario& s, const NmpcBenchOptions& options,
+                               const std::function<void(const std::string&)>& progress = {});
+std::string nmpc_bench_text(const NmpcBenchReport& r);
+nlohmann::json nmpc_bench_json(const NmpcBenchReport& r);
+
+}  // namespace quadmpc::app

@@ -65,19 +65,36 @@ struct Weights {
   }
 };
 
+/// How the nonlinear MPC solves its NLP each control period (controller.nmpc.solver).
+enum class NmpcSolver {
+  kRti,    ///< Gauss-Newton SQP, controller.nmpc.iterations QPs per period (1: the real-time iteration)
+  kIpopt,  ///< the NLP solved to convergence by Ipopt (exact Hessian): the reference
+};
+
+template <>
+struct EnumNames<NmpcSolver> {
+  static constexpr std::array<std::pair<std::string_view, NmpcSolver>, 2> kNames{
+      {{"rti", NmpcSolver::kRti}, {"ipopt", NmpcSolver::kIpopt}}};
+};
+
 /// The nonlinear MPC's keys (controller.nmpc.*, docs/model.md "Nonlinear MPC").
 struct NmpcConfig {
+  NmpcSolver solver = NmpcSolver::kRti;
   int substeps = 2;    ///< RK4 steps per control period in the prediction
   int iterations = 1;  ///< Gauss-Newton SQP iterations per control period (1: the real-time iteration)
 
   /// The controller.nmpc.* keys (common/fields.hpp).
   template <class Archive, class Self>
   static void fields(Archive& a, Self& n) {
+    a.choice("solver", n.solver,
+             {.doc = "`rti`: Gauss-Newton SQP through controller.solver's QP backend, `iterations` QPs per period "
+                     "(1: the real-time iteration); `ipopt`: the NLP solved to convergence by Ipopt with its exact "
+                     "Hessian each period (the reference; slow)"});
     a.integer("substeps", n.substeps,
               {.check = Check::range(1, 100), .doc = "RK4 steps per control period in the nonlinear prediction"});
     a.integer("iterations", n.iterations,
               {.check = Check::range(1, 100),
-               .doc = "Gauss-Newton SQP iterations per control period, each one QP (1 is the real-time iteration)"});
+               .doc = "solver rti: Gauss-Newton SQP iterations per control period, each one QP (1 is the real-time iteration)"});
   }
 };
 

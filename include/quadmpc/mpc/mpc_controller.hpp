@@ -46,6 +46,11 @@ class BasicMpcController : public BasicController<NX> {
   }
   /// QPs per control step: 1 for the linear MPC, whose QP is the problem itself.
   virtual int iterations() const { return 1; }
+  /// One solve of the step's problem from `start` (may be null) into `out`: the QP backend on qp
+  /// (the nonlinear MPC's Ipopt reference solves its NLP instead).
+  virtual solvers::SolveResult solve_problem(const OcpQp& qp, const OcpSolution* start, OcpSolution& out) {
+    return solver_->solve(qp, start, out);
+  }
   const MpcModel& model() const { return model_; }
 
  private:

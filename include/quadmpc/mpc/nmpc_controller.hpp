@@ -10,6 +10,7 @@
 
 #include "quadmpc/model/nonlinear_model.hpp"
 #include "quadmpc/mpc/mpc_controller.hpp"
+#include "quadmpc/solvers/nlp_solver.hpp"
 
 namespace quadmpc::mpc {
 
@@ -18,7 +19,8 @@ struct NmpcSettings {
   plant::QuadrotorParams params;  ///< the vehicle the controller is designed for
   double dt = 0.1;                ///< control period [s]
   int substeps = 2;               ///< RK4 steps per period in the prediction
-  int iterations = 1;             ///< SQP iterations per control period
+  int iterations = 1;             ///< SQP iterations per control period (solver rti)
+  NmpcSolver solver = NmpcSolver::kRti;  ///< ipopt: the NLP to convergence each period instead
 };
 
 class NmpcController final : public BasicMpcController<kFullStates> {
@@ -33,11 +35,17 @@ class NmpcController final : public BasicMpcController<kFullStates> {
   /// replaced by the estimate), or, without one, about the rollout of phi from the estimate
   /// under the LQR law about the target.
   void linearize(const ControlInput& in, const OcpSolution* around, OcpQp& qp) override;
-  int iterations() const override { return iterations_; }
+  int iterations() const override { return nlp_ ? 1 : iterations_; }
+  /// solver ipopt: the NLP of qp's costs and constraints with phi as the dynamics, from `start`
+  /// or, without one, from the trajectory linearize() used; rti: the QP backend.
+  solvers::SolveResult solve_problem(const OcpQp& qp, const OcpSolution* start, OcpSolution& out) override;
 
  private:
   model::NonlinearModel dynamics_;
   int iterations_;
+  std::unique_ptr<solvers::NlpSolver> nlp_;  ///< solver ipopt only
+  DisturbanceVector d_hat_ = DisturbanceVector::Zero();  ///< of the current step
+  OcpSolution guess_;              ///< the NLP's primal start when no warm start is given
   std::vector<StateVector> xbar_;  ///< N + 1, preallocated for the longest horizon
   std::vector<InputVector> ubar_;  ///< N
 };

@@ -40,6 +40,9 @@ struct LogRow {
   bool terminal_relaxed = false;
   double soft_violation = 0.0;          ///< largest planned halfplane slack [m]
   double terminal_level = 0.0;          ///< c in force (stage 2) [-]
+  /// Wall clock of the controller's whole step [ms]: building the QP, the nonlinear MPC's
+  /// linearisation, every solve, the fallbacks. Not in log.csv (`quadmpc bench --controller nmpc`).
+  double controller_time_ms = 0.0;
 };
 
 /// Column names of log.csv, in order.
