@@ -5,6 +5,7 @@
 #include "quadmpc/design/riccati.hpp"
 #include "quadmpc/model/linear_model.hpp"
 #include "quadmpc/mpc/nmpc_controller.hpp"
+#include "support/count_mallocs.hpp"
 
 using namespace quadmpc;
 
@@ -119,4 +120,46 @@ TEST(NmpcController, SqpIteratedToConvergenceSatisfiesTheNonlinearDynamics) {
   EXPECT_GT(rti_defect, 1e-3);
   EXPECT_LT(defect(sqp->last_solution()), 1e-9) << "one RTI QP: " << rti_defect;
   EXPECT_EQ(sqp->last_solution().x[0], in.x_hat);
+}
+
+TEST(NmpcController, RealTimeIterationStepsDoNotAllocate) {
+  // The RTI's hot loop: relinearising 30 stages (dense A_k) and the riccati solve, with soft
+  // halfplanes and the terminal set, warm-started from the shifted plan. After the first steps
+  // have sized every buffer, a step allocates nothing.
+#if !QUADMPC_COUNT_MALLOC
+  GTEST_SKIP() << "malloc counting needs glibc without AddressSanitizer";
+#else
+  const auto mm = full_mpc_model(0.0);
+  const auto c = make_nmpc(mm, nmpc_settings(2));
+  obstacles::FreeRegion region;
+  region.push_back({Eigen::Vector2d(0.0, 1.0), -0.4, 0});  // y >= -0.4 m
+  mpc::BasicControlInput<NX> in;
+  in.d_hat = DisturbanceVector(0.0, 3.0, 0.0);
+  const model::HoverTrim trim = model::hover_trim(params(), 0.0, in.d_hat);
+  in.x_r.head<3>() = Vector3(2.0, 0.0, 1.5);
+  in.x_r(state_index::kPhi) = trim.phi;
+  in.u_r = trim.u;
+  in.regions = obstacles::HorizonRegions(&region);
+  in.stage2 = true;
+  in.terminal_level = 0.05;
+  const model::NonlinearModel plant(params(), 0.1, 4);
+  State x = State::Zero();
+  x.head<3>() = Vector3(0.0, 0.0, 1.0);
+  const auto fly = [&](int steps) {
+    for (int k = 0; k < steps; ++k) {
+      in.x_hat = x;
+      const auto out = c->step(in);
+      x = plant.step(x, out.u, in.d_hat);
+    }
+  };
+  fly(5);
+  long count = 0;
+  {
+    CountMallocs counter;
+    fly(20);
+    count = counter.count();
+  }
+  EXPECT_EQ(count, 0);
+  EXPECT_LT((x.head<3>() - in.x_r.head<3>()).norm(), 2.0);  // it flew towards the target
+#endif
 }

@@ -2,53 +2,16 @@
 // lets a program interpose it; the real one is __libc_malloc) with a counting wrapper that is
 // switched on only around the calls under test. Skipped under AddressSanitizer, which owns
 // malloc itself.
-#include <atomic>
-#include <cstddef>
+#include <cstdlib>
 
 #include <gtest/gtest.h>
 
 #include "quadmpc/design/terminal_set.hpp"
 #include "quadmpc/target/target_selector.hpp"
-
-#if defined(__SANITIZE_ADDRESS__)
-#define QUADMPC_COUNT_MALLOC 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define QUADMPC_COUNT_MALLOC 0
-#endif
-#endif
-#if !defined(QUADMPC_COUNT_MALLOC) && defined(__GLIBC__)
-#define QUADMPC_COUNT_MALLOC 1
-#endif
-#if !defined(QUADMPC_COUNT_MALLOC)
-#define QUADMPC_COUNT_MALLOC 0
-#endif
-
-#if QUADMPC_COUNT_MALLOC
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_mallocs{0};
-}  // namespace
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* malloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
-  return __libc_malloc(size);
-}
-#endif
+#include "support/count_mallocs.hpp"
 
 namespace quadmpc::target {
 namespace {
-
-#if QUADMPC_COUNT_MALLOC
-struct CountMallocs {
-  CountMallocs() {
-    g_mallocs = 0;
-    g_counting = true;
-  }
-  ~CountMallocs() { g_counting = false; }
-  long count() const { return g_mallocs.load(); }
-};
-#endif
 
 TEST(NoAllocation, TerminalLevelDoesNotAllocate) {
 #if !QUADMPC_COUNT_MALLOC
