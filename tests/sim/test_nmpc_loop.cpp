@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "quadmpc/plant/quadrotor.hpp"
 #include "quadmpc/scenario/loader.hpp"
 #include "quadmpc/sim/closed_loop.hpp"
 
@@ -81,4 +82,21 @@ TEST(NmpcLoop, IpoptNlpReferenceEqualsTheConvergedSqpAndHoldsTheCrossWind) {
   EXPECT_EQ(r.summary.solver_failures, 0);
   EXPECT_EQ(r.summary.fallbacks, 0);
   EXPECT_LT(r.summary.steady_state_error, 0.01);
+}
+
+TEST(NmpcLoop, ThePlantIsTheSameWhateverTheController) {
+  // Every logged step replayed through the plant alone: the next logged state is the RK4 of the
+  // logged state under the logged forces and wind, to the bit, for the linear and the nonlinear MPC.
+  for (const std::string type : {"mpc", "nmpc"}) {
+    const Scenario s = load_scenario_file(scenario_path("nmpc_forest"), {"duration=8", "controller.type=" + type,
+                                                                         "controller.tilt_compensation=false"});
+    const auto r = sim::run_closed_loop(s, sim::design_controller<kFullStates>(s));
+    const auto prm = plant::QuadrotorParams::from(s.plant.vehicle, s.gravity);
+    ASSERT_EQ(r.log.size(), 80u);
+    for (std::size_t k = 0; k + 1 < r.log.size(); ++k) {
+      const PlantState next = plant::simulate_period(prm, r.log[k].x_true, r.log[k].F, r.log[k].d_true, s.controller.dt,
+                                                     s.plant.substeps);
+      ASSERT_EQ(next, r.log[k + 1].x_true) << type << " step " << k;
+    }
+  }
 }
