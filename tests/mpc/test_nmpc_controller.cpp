@@ -2,9 +2,8 @@
 // iterated to convergence satisfies the nonlinear dynamics along the whole horizon.
 #include <gtest/gtest.h>
 
-#include "quadmpc/design/riccati.hpp"
-#include "quadmpc/model/linear_model.hpp"
 #include "quadmpc/mpc/nmpc_controller.hpp"
+#include "mpc/mpc_test_models.hpp"
 #include "support/count_mallocs.hpp"
 
 using namespace quadmpc;
@@ -16,26 +15,12 @@ using State = StateVectorN<NX>;
 
 plant::QuadrotorParams params() { return plant::QuadrotorParams::from(VehicleParams{}, 9.81); }
 
-/// The full model's MPC data at yaw `yaw` [rad], Q = I, R = 0.02 I, DARE terminal cost, tilt bound.
+/// The full model's MPC data at yaw `yaw` [rad] (mpc_test_models.hpp) with the tilt bound 0.9 rad
+/// and no yaw-torque equality.
 mpc::BasicMpcModel<NX> full_mpc_model(double yaw) {
-  const auto prm = params();
-  const auto m = model::discretize(model::linearize_full_at_hover(prm, yaw), 0.1, Discretization::kZoh);
-  mpc::BasicMpcModel<NX> mm;
-  mm.A = m.A;
-  mm.B = m.B;
-  mm.Bd = m.Bd;
-  mm.Q = StateMatrixN<NX>::Identity();
-  mm.R = 0.02 * InputWeightMatrix::Identity();
-  const auto dare = design::solve_dare<NX>(mm.A, mm.B, mm.Q, mm.R);
-  EXPECT_TRUE(dare.ok);
-  mm.P = dare.P;
-  mm.K = dare.K;
-  mm.x_lb = State::Constant(-ocp::kInf);
-  mm.x_ub = State::Constant(ocp::kInf);
+  mpc::BasicMpcModel<NX> mm = test::hover_mpc_model<NX>(yaw);
   mm.x_lb(state_index::kPhi) = mm.x_lb(state_index::kTheta) = -0.9;
   mm.x_ub(state_index::kPhi) = mm.x_ub(state_index::kTheta) = 0.9;
-  mm.u_lb = InputVector::Constant(-prm.hover_force());
-  mm.u_ub = InputVector::Constant(prm.hover_force());
   mm.zero_yaw_torque = false;
   return mm;
 }
