@@ -48,6 +48,7 @@ nlohmann::json analysis_json(const Scenario& s, const sim::BasicControllerDesign
   nlohmann::json j;
   j["scenario"] = s.name;
   j["model"] = std::string(enum_name(s.controller.model));
+  j["controller"] = std::string(enum_name(s.controller.type));
   j["states"] = NX;
   j["discretization"] = std::string(enum_name(s.controller.discretization));
   j["dt"] = s.controller.dt;
@@ -105,6 +106,10 @@ std::string analysis_text(const Scenario& s, const sim::BasicControllerDesign<NX
   o << "scenario " << s.name << ": linear model at hover, "
     << (s.controller.discretization == Discretization::kZoh ? "exact zero-order hold" : "forward Euler")
     << ", dt = " << s.controller.dt << " s\n";
+  if (s.controller.type == ControllerKind::kNmpc)
+    o << "  controller nmpc: predicts with the nonlinear rigid body (RK4, " << s.controller.nmpc.substeps
+      << " substeps per period, solver " << enum_name(s.controller.nmpc.solver)
+      << "); this linear design gives its observer gain, DARE terminal cost and terminal set\n";
   o << "  vehicle: m = " << s.vehicle.mass << " kg, L = " << s.vehicle.arm_length << " m, I = diag("
     << s.vehicle.inertia(0) << ", " << s.vehicle.inertia(1) << ", " << s.vehicle.inertia(2)
     << ") kg m^2, hover force " << d.params.hover_force() << " N per rotor\n";

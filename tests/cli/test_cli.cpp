@@ -126,6 +126,15 @@ TEST(Cli, AnalyzeJsonHasTheDesign) {
   const Result e = run("analyze --json --set controller.discretization=euler");
   ASSERT_EQ(e.status, 0);
   EXPECT_EQ(nlohmann::json::parse(e.out)["discretization"], "euler");
+  EXPECT_EQ(j["controller"], "mpc");
+  // The nonlinear MPC's design is the full model's (its observer, DARE and terminal set), and says so.
+  const Result n = run("analyze --json " + scenario("nmpc_cross_wind.yaml"));
+  ASSERT_EQ(n.status, 0) << n.err;
+  const auto nj = nlohmann::json::parse(n.out);
+  EXPECT_EQ(nj["controller"], "nmpc");
+  EXPECT_EQ(nj["states"], 12);
+  const Result t = run("analyze " + scenario("nmpc_cross_wind.yaml"));
+  EXPECT_NE(t.out.find("controller nmpc: predicts with the nonlinear rigid body"), std::string::npos) << t.out;
 }
 
 TEST(Cli, RunWritesTheThreeFilesAndTheResolvedScenarioReproducesIt) {
