@@ -252,6 +252,10 @@ void validate_located(const Scenario& s, const std::string& source, const Locati
       check.fail("controller.nmpc.iterations",
                  "SQP iterations with the Ipopt NLP solver, which iterates to convergence (expected 1 with "
                  "controller.nmpc.solver: ipopt, got " + std::to_string(s.controller.nmpc.iterations) + ")");
+    if (s.controller.nmpc.solver == NmpcSolver::kIpopt && s.controller.fault_injection.fraction > 0.0)
+      check.fail("controller.fault_injection.fraction",
+                 "fault injection with the Ipopt NLP solver, which solves no QP to corrupt (expected 0 with "
+                 "controller.nmpc.solver: ipopt, got " + format_double(s.controller.fault_injection.fraction) + ")");
     if (s.controller.tilt_compensation)
       check.fail("controller.tilt_compensation",
                  "tilt compensation with the nmpc controller, whose nonlinear model tilts the thrust itself "

@@ -151,9 +151,10 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
     lap(profile.planner);
 
     // 4. Target for the current goal and the estimated wind; 5. the terminal level about it.
-    target::BasicTargetResult<NX> tr = selector.select(plan.goal_W, row.d_hat, s.goal_yaw);
+    target::BasicTargetResult<NX> tr;
+    if (!nonlinear) tr = selector.select(plan.goal_W, row.d_hat, s.goal_yaw);
     if constexpr (NX == kFullStates) {
-      // The nonlinear MPC's target: the rigid body at rest at the selected position under the
+      // The nonlinear MPC's target: the rigid body at rest at the (intermediate) goal under the
       // estimated wind (the linear selector's tilt is a / g, the body's atan(a / g)).
       if (nonlinear) {
         // The target is exact when the trim is within the tilt and rotor bounds.

@@ -201,6 +201,9 @@ const std::vector<BadInput> kBadInputs = {
   {"NmpcIterationsWithIpopt", "controller:\n  type: nmpc\n  model: full\n  nmpc:\n    solver: ipopt\n    iterations: 3\n", {},
    "bad.yaml:6:17: controller.nmpc.iterations: SQP iterations with the Ipopt NLP solver, which iterates to convergence "
    "(expected 1 with controller.nmpc.solver: ipopt, got 3)"},
+  {"NmpcIpoptWithFaults", "controller:\n  type: nmpc\n  model: full\n  nmpc: {solver: ipopt}\n  fault_injection: {fraction: 0.1}\n", {},
+   "bad.yaml:5:31: controller.fault_injection.fraction: fault injection with the Ipopt NLP solver, which solves no QP "
+   "to corrupt (expected 0 with controller.nmpc.solver: ipopt, got 0.1)"},
   {"NmpcUnknownSolver", "controller:\n  nmpc:\n    solver: sqp\n", {},
    "bad.yaml:3:13: controller.nmpc.solver: unknown value (expected rti or ipopt, got 'sqp')"},
   {"OverrideNmpcIterations", "{}", {"controller.nmpc.iterations=1000"},
