@@ -1,5 +1,6 @@
 #include "solvers/ipopt_tnlp.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -9,7 +10,6 @@ namespace {
 
 using Ipopt::Index;
 using Ipopt::Number;
-using ConstVecMap = Eigen::Map<const Eigen::VectorXd>;
 
 constexpr double kIpoptInf = 1e20;  // >= nlp_{lower,upper}_bound_inf (1e19): no bound
 
@@ -19,44 +19,38 @@ double ipopt_bound(double b) {
   return b;
 }
 
-template <int n>
-Eigen::Map<const Eigen::Matrix<double, n, 1>> seg(const double* x, int offset) {
-  return Eigen::Map<const Eigen::Matrix<double, n, 1>>(x + offset);
-}
-
-/// The warm start's stage-k general-row parts are usable when their sizes match.
-template <int NX>
-bool rows_match(const ocp::BasicOcpSolution<NX>& w, const ocp::BasicStage<NX>& st, int k) {
-  const int ng = st.num_general();
-  return w.s[k].size() == ng && w.mu_g[k].size() == ng && w.mu_s[k].size() == ng;
-}
-
 }  // namespace
 
 template <int NX>
-void OcpTnlp<NX>::set_problem(const OcpQp& qp, const OcpSolution* warm,
-                          OcpSolution& out) {
+void OcpTnlp<NX>::set_problem(const OcpQp& qp, const OcpSolution* warm, OcpSolution& out) {
   const int N = qp.horizon;
-  qp_ = &qp;
-  out_ = &out;
-  finalized_ = false;
   // A warm start of another horizon is useless: drop it (stage row counts are checked later).
-  warm_ = nullptr;
-  if (warm != nullptr && static_cast<int>(warm->x.size()) == N + 1 &&
+  const bool fits =
+      warm != nullptr && static_cast<int>(warm->x.size()) == N + 1 &&
       static_cast<int>(warm->u.size()) == N && static_cast<int>(warm->pi.size()) == N &&
       static_cast<int>(warm->nu.size()) == N && static_cast<int>(warm->s.size()) == N + 1 &&
       static_cast<int>(warm->mu_g.size()) == N + 1 &&
       static_cast<int>(warm->mu_s.size()) == N + 1 &&
       static_cast<int>(warm->mu_x_lb.size()) == N + 1 &&
       static_cast<int>(warm->mu_x_ub.size()) == N + 1 &&
-      static_cast<int>(warm->mu_u_lb.size()) == N && static_cast<int>(warm->mu_u_ub.size()) == N)
-    warm_ = warm;
+      static_cast<int>(warm->mu_u_lb.size()) == N && static_cast<int>(warm->mu_u_ub.size()) == N;
+  lay_out(qp, fits ? warm : nullptr, fits, out);
+}
 
+template <int NX>
+void OcpTnlp<NX>::lay_out(const OcpQp& qp, const OcpSolution* start, bool multipliers,
+                          OcpSolution& out) {
+  const int N = qp.horizon;
+  qp_ = &qp;
+  out_ = &out;
+  finalized_ = false;
+  start_ = start;
+  multipliers_ = multipliers;
   layout_.resize(N + 1);
   int var = 0;
   int row = kStates;  // rows 0..nx-1: x_0 = x0
   for (int k = 0; k <= N; ++k) {
-    const ocp::BasicStage<NX>& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     StageLayout& L = layout_[k];
     L.x = var;
     var += kStates;
@@ -78,7 +72,32 @@ void OcpTnlp<NX>::set_problem(const OcpQp& qp, const OcpSolution* warm,
   nnz_jac_ = 0;
   for_each_jacobian(nullptr, [this](int, int, double) { ++nnz_jac_; });
   nnz_hess_ = 0;
-  for_each_hessian(1.0, 1.0, [this](int, int, double) { ++nnz_hess_; });
+  for_each_hessian(nullptr, 1.0, nullptr, [this](int, int, double) { ++nnz_hess_; });
+}
+
+template <int NX>
+void OcpTnlp<NX>::dynamics_rows(const Stage& st, StateSeg xk, InputSeg uk, StateSeg x_next,
+                                Eigen::Map<StateVector> g) const {
+  g = st.A * xk + st.B * uk - x_next;
+}
+
+template <int NX>
+bool OcpTnlp<NX>::dynamics_entry(const Stage& st, int i, int j) const {
+  return j < kStates ? st.A(i, j) != 0.0 : st.B(i, j - kStates) != 0.0;
+}
+
+template <int NX>
+void OcpTnlp<NX>::dynamics_jacobian(const Stage& st, StateSeg xk, InputSeg uk, StateMatrix& A,
+                                    InputMatrix& B) const {
+  A = st.A;
+  B = st.B;
+}
+
+template <int NX>
+double OcpTnlp<NX>::start_slack(int k, int i, const double* x) const {
+  return start_ != nullptr && rows_match(*start_, qp_->stages[k], k)
+             ? std::max(0.0, start_->s[k](i))
+             : 0.0;
 }
 
 template <int NX>
@@ -86,19 +105,21 @@ template <typename Emit>
 void OcpTnlp<NX>::for_each_jacobian(const double* x, Emit&& emit) const {
   const OcpQp& qp = *qp_;
   const int N = qp.horizon;
+  StateMatrix A = StateMatrix::Zero();
+  InputMatrix B = InputMatrix::Zero();
   for (int i = 0; i < kStates; ++i) emit(i, layout_[0].x + i, 1.0);
   for (int k = 0; k <= N; ++k) {
-    const ocp::BasicStage<NX>& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     const StageLayout& L = layout_[k];
     const bool terminal = (k == N);
     if (!terminal) {
-      // Structural zeros of A and B are left out (the Euler hover model is very sparse).
+      if (x != nullptr) dynamics_jacobian(st, seg<kStates>(x, L.x), seg<kInputs>(x, L.u), A, B);
       const int x_next = layout_[k + 1].x;
       for (int i = 0; i < kStates; ++i) {
         for (int j = 0; j < kStates; ++j)
-          if (st.A(i, j) != 0.0) emit(L.dyn + i, L.x + j, st.A(i, j));
+          if (dynamics_entry(st, i, j)) emit(L.dyn + i, L.x + j, A(i, j));
         for (int j = 0; j < kInputs; ++j)
-          if (st.B(i, j) != 0.0) emit(L.dyn + i, L.u + j, st.B(i, j));
+          if (dynamics_entry(st, i, kStates + j)) emit(L.dyn + i, L.u + j, B(i, j));
         emit(L.dyn + i, x_next + i, -1.0);
       }
     }
@@ -126,26 +147,45 @@ void OcpTnlp<NX>::for_each_jacobian(const double* x, Emit&& emit) const {
 
 template <int NX>
 template <typename Emit>
-void OcpTnlp<NX>::for_each_hessian(double obj_factor, double lambda_terminal, Emit&& emit) const {
+void OcpTnlp<NX>::for_each_hessian(const double* x, double obj_factor, const double* lambda,
+                                   Emit&& emit) const {
   const OcpQp& qp = *qp_;
   const int N = qp.horizon;
   const bool with_p = terminal_row_ >= 0;
+  const double lambda_terminal = with_p && lambda != nullptr ? lambda[terminal_row_] : 0.0;
+  const int c0 = curved_begin();
+  StageHessian H = StageHessian::Zero();
   for (int k = 0; k <= N; ++k) {
-    const ocp::BasicStage<NX>& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     const StageLayout& L = layout_[k];
     const bool terminal = (k == N);
+    // Whether z_k(i), z_k(j) get the dynamics rows' share of the Hessian (H), and H itself.
+    const auto curved = [&](int i, int j) { return !terminal && i >= c0 && j >= c0; };
+    if (!terminal && x != nullptr)
+      dynamics_hessian(seg<kStates>(x, L.x), seg<kInputs>(x, L.u), seg<kStates>(lambda, L.dyn), H);
     for (int i = 0; i < kStates; ++i)
       for (int j = 0; j <= i; ++j) {
         const bool in_p = terminal && with_p && qp.terminal.P(i, j) != 0.0;
-        if (st.Q(i, j) == 0.0 && !in_p) continue;
+        if (st.Q(i, j) == 0.0 && !in_p && !curved(i, j)) continue;
         double v = obj_factor * st.Q(i, j);
         if (in_p) v += 2.0 * lambda_terminal * qp.terminal.P(i, j);
+        if (curved(i, j)) v += H(i, j);
         emit(L.x + i, L.x + j, v);
       }
     if (!terminal)
-      for (int i = 0; i < kInputs; ++i)
-        for (int j = 0; j <= i; ++j)
-          if (st.R(i, j) != 0.0) emit(L.u + i, L.u + j, obj_factor * st.R(i, j));
+      for (int i = 0; i < kInputs; ++i) {
+        // u_k follows x_k: the (u_k, x_k) block is below the diagonal.
+        const int zi = kStates + i;
+        for (int j = 0; j < kStates; ++j)
+          if (curved(zi, j)) emit(L.u + i, L.x + j, H(zi, j));
+        for (int j = 0; j <= i; ++j) {
+          const int zj = kStates + j;
+          if (st.R(i, j) == 0.0 && !curved(zi, zj)) continue;
+          double v = obj_factor * st.R(i, j);
+          if (curved(zi, zj)) v += H(zi, zj);
+          emit(L.u + i, L.u + j, v);
+        }
+      }
   }
 }
 
@@ -168,7 +208,7 @@ bool OcpTnlp<NX>::get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Nu
   assert(n == n_ && m == m_);
   for (int i = 0; i < kStates; ++i) g_l[i] = g_u[i] = qp.x0(i);
   for (int k = 0; k <= N; ++k) {
-    const ocp::BasicStage<NX>& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     const StageLayout& L = layout_[k];
     const bool terminal = (k == N);
     for (int i = 0; i < kStates; ++i) {
@@ -181,7 +221,8 @@ bool OcpTnlp<NX>::get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Nu
         x_l[L.u + i] = ipopt_bound(st.u_lb(i));
         x_u[L.u + i] = ipopt_bound(st.u_ub(i));
       }
-      for (int i = 0; i < kStates; ++i) g_l[L.dyn + i] = g_u[L.dyn + i] = -st.b(i);
+      const StateVector rhs = dynamics_rhs(st);
+      for (int i = 0; i < kStates; ++i) g_l[L.dyn + i] = g_u[L.dyn + i] = rhs(i);
       for (int i = 0; i < st.num_equality(); ++i) g_l[L.eq + i] = g_u[L.eq + i] = st.e(i);
     }
     for (int i = 0; i < st.num_general(); ++i) {
@@ -205,21 +246,22 @@ bool OcpTnlp<NX>::get_starting_point(Index n, bool init_x, Number* x, bool init_
                                  Number* z_U, Index m, bool init_lambda, Number* lambda) {
   const OcpQp& qp = *qp_;
   const int N = qp.horizon;
-  const OcpSolution* w = warm_;
-  if ((init_z || init_lambda) && w == nullptr) return false;  // only asked for warm starts
+  const OcpSolution* w = start_;
+  if ((init_z || init_lambda) && !multipliers_) return false;  // only asked for warm starts
   for (int k = 0; k <= N; ++k) {
-    const ocp::BasicStage<NX>& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     const StageLayout& L = layout_[k];
     const bool terminal = (k == N);
     const bool rows_ok = w != nullptr && rows_match(*w, st, k);
     const bool eq_ok = w != nullptr && !terminal && w->nu[k].size() == st.num_equality();
     if (init_x) {
-      // Cold: every state at x0, inputs at 0 (Ipopt pushes them inside their bounds).
+      // Without a start every state at x0, the inputs at 0 (Ipopt pushes them inside their
+      // bounds).
       for (int i = 0; i < kStates; ++i) x[L.x + i] = w ? w->x[k](i) : qp.x0(i);
       if (!terminal)
         for (int i = 0; i < kInputs; ++i) x[L.u + i] = w ? w->u[k](i) : 0.0;
       for (int i = 0; i < st.num_general(); ++i)
-        if (L.slack[i] >= 0) x[L.slack[i]] = rows_ok ? std::max(0.0, w->s[k](i)) : 0.0;
+        if (L.slack[i] >= 0) x[L.slack[i]] = start_slack(k, i, x);
     }
     if (init_z) {
       for (int i = 0; i < kStates; ++i) {
@@ -258,7 +300,7 @@ bool OcpTnlp<NX>::eval_f(Index n, const Number* x, bool new_x, Number& obj_value
   const int N = qp.horizon;
   double f = 0.0;
   for (int k = 0; k <= N; ++k) {
-    const ocp::BasicStage<NX>& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     const StageLayout& L = layout_[k];
     const auto xk = seg<kStates>(x, L.x);
     f += 0.5 * xk.dot(st.Q * xk) + st.q.dot(xk);
@@ -278,7 +320,7 @@ bool OcpTnlp<NX>::eval_grad_f(Index n, const Number* x, bool new_x, Number* grad
   const OcpQp& qp = *qp_;
   const int N = qp.horizon;
   for (int k = 0; k <= N; ++k) {
-    const ocp::BasicStage<NX>& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     const StageLayout& L = layout_[k];
     Eigen::Map<StateVector> gx(grad_f + L.x);
     gx = st.Q * seg<kStates>(x, L.x) + st.q;
@@ -299,14 +341,13 @@ bool OcpTnlp<NX>::eval_g(Index n, const Number* x, bool new_x, Index m, Number* 
   Eigen::Map<StateVector> g_init(g);
   g_init = seg<kStates>(x, layout_[0].x);
   for (int k = 0; k <= N; ++k) {
-    const ocp::BasicStage<NX>& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     const StageLayout& L = layout_[k];
     const bool terminal = (k == N);
     const auto xk = seg<kStates>(x, L.x);
     if (!terminal) {
       const auto uk = seg<kInputs>(x, L.u);
-      Eigen::Map<StateVector> g_dyn(g + L.dyn);
-      g_dyn = st.A * xk + st.B * uk - seg<kStates>(x, layout_[k + 1].x);
+      dynamics_rows(st, xk, uk, seg<kStates>(x, layout_[k + 1].x), Eigen::Map<StateVector>(g + L.dyn));
       for (int i = 0; i < st.num_equality(); ++i) g[L.eq + i] = st.E.row(i).dot(uk);
     }
     for (int i = 0; i < st.num_general(); ++i) {
@@ -346,14 +387,13 @@ bool OcpTnlp<NX>::eval_h(Index n, const Number* x, bool new_x, Number obj_factor
                      Index* jCol, Number* values) {
   int idx = 0;
   if (values == nullptr) {
-    for_each_hessian(1.0, 1.0, [&](int r, int c, double) {
+    for_each_hessian(nullptr, 1.0, nullptr, [&](int r, int c, double) {
       iRow[idx] = r;
       jCol[idx] = c;
       ++idx;
     });
   } else {
-    const double lambda_terminal = terminal_row_ >= 0 ? lambda[terminal_row_] : 0.0;
-    for_each_hessian(obj_factor, lambda_terminal, [&](int, int, double v) { values[idx++] = v; });
+    for_each_hessian(x, obj_factor, lambda, [&](int, int, double v) { values[idx++] = v; });
   }
   assert(idx == nele_hess);
   return true;
@@ -372,7 +412,7 @@ void OcpTnlp<NX>::finalize_solution(Ipopt::SolverReturn status, Index n, const N
   auto bound_mult = [](double bound, double z) { return std::isfinite(bound) ? z : 0.0; };
   out.lam0 = -seg<kStates>(lambda, 0);
   for (int k = 0; k <= N; ++k) {
-    const ocp::BasicStage<NX>& st = qp.stages[k];
+    const Stage& st = qp.stages[k];
     const StageLayout& L = layout_[k];
     const bool terminal = (k == N);
     out.x[k] = seg<kStates>(x, L.x);

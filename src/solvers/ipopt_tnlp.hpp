@@ -1,5 +1,6 @@
 #pragma once
-// Internal: the OcpQp as an Ipopt TNLP (sparse, exact first and second derivatives).
+// Internal: the OcpQp as an Ipopt TNLP (sparse, exact first and second derivatives), and the
+// base of the nonlinear MPC's NLP (ipopt_nlp_tnlp.hpp), which replaces the dynamics rows.
 //
 // Variables, stage by stage: [x_k (NX), u_k (4, k < N), s_k (one per soft row of stage k)].
 // Constraints:
@@ -25,21 +26,30 @@
 
 namespace quadmpc::solvers::internal {
 
+/// A start's stage-k general-row parts are usable when their sizes match.
+template <int NX>
+bool rows_match(const ocp::BasicOcpSolution<NX>& w, const ocp::BasicStage<NX>& st, int k) {
+  const int ng = st.num_general();
+  return w.s[k].size() == ng && w.mu_g[k].size() == ng && w.mu_s[k].size() == ng;
+}
+
 template <int NX>
 class OcpTnlp : public Ipopt::TNLP {
  public:
   QUADMPC_MODEL_TYPES(NX);
   using OcpQp = ocp::BasicOcpQp<NX>;
   using OcpSolution = ocp::BasicOcpSolution<NX>;
+  using Stage = ocp::BasicStage<NX>;
 
   /// Points the TNLP at the problem of the next OptimizeTNLP call (all pointers must outlive
-  /// it; warm may be null) and lays out the variables and constraints. No allocation once the
-  /// buffers have grown to the largest problem seen.
-  void set_problem(const OcpQp& qp, const OcpSolution* warm,
-                   OcpSolution& out);
+  /// it; warm may be null) and lays out the variables and constraints. The warm start gives
+  /// the primal start and the multipliers; it is dropped when its horizon differs. No
+  /// allocation once the buffers have grown to the largest problem seen.
+  void set_problem(const OcpQp& qp, const OcpSolution* warm, OcpSolution& out);
   bool finalized() const { return finalized_; }
-  /// Whether set_problem kept the warm start (it is dropped when its horizon differs).
-  bool has_warm_start() const { return warm_ != nullptr; }
+  /// Whether set_problem kept the start's primal part / its multipliers.
+  bool has_primal_start() const { return start_ != nullptr; }
+  bool has_multiplier_start() const { return multipliers_; }
 
   // Ipopt::TNLP
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
@@ -68,25 +78,64 @@ class OcpTnlp : public Ipopt::TNLP {
                          Ipopt::Number obj_value, const Ipopt::IpoptData* ip_data,
                          Ipopt::IpoptCalculatedQuantities* ip_cq) override;
 
- private:
+ protected:
+  using StateSeg = Eigen::Map<const StateVector>;
+  using InputSeg = Eigen::Map<const InputVector>;
+  /// Second derivatives in one stage's z_k = (x_k, u_k).
+  using StageHessian = Eigen::Matrix<double, NX + kInputs, NX + kInputs>;
+
   struct StageLayout {
     int x = 0, u = 0;          ///< first variable index of x_k, u_k (u unused at k = N)
     int dyn = 0, gen = 0, eq = 0;  ///< first constraint row of each block
     std::array<int, ocp::kMaxGeneral> slack{};  ///< variable index of row i's slack, -1 if hard
   };
 
-  /// Calls emit(row, col, value) for every Jacobian entry, in one fixed order. x may be null
-  /// (structure pass): the only x-dependent entries (terminal row) then get value 0.
-  template <typename Emit>
-  void for_each_jacobian(const double* x, Emit&& emit) const;
-  /// Same for the lower triangle of the Lagrangian Hessian.
-  template <typename Emit>
-  void for_each_hessian(double obj_factor, double lambda_terminal, Emit&& emit) const;
+  /// set_problem's work: `start` (may be null) is the primal start, its multipliers are used
+  /// when `multipliers`.
+  void lay_out(const OcpQp& qp, const OcpSolution* start, bool multipliers, OcpSolution& out);
+
+  // The dynamics rows of stage k < N, here the QP's A_k x_k + B_k u_k - x_{k+1} = -b_k: what
+  // a TNLP with other dynamics overrides.
+  /// The rows' values at (x_k, u_k, x_{k+1}), and their right-hand side (both bounds).
+  virtual void dynamics_rows(const Stage& st, StateSeg xk, InputSeg uk, StateSeg x_next,
+                             Eigen::Map<StateVector> g) const;
+  virtual StateVector dynamics_rhs(const Stage& st) const { return -st.b; }
+  /// Whether entry (i, j) of the rows' Jacobian in z_k = (x_k, u_k) is in the structure, and
+  /// its values d/dx_k (A) and d/du_k (B) at (x_k, u_k) (the -I in x_{k+1} is added here).
+  /// The structural zeros of A_k and B_k are left out (the Euler hover model is very sparse).
+  virtual bool dynamics_entry(const Stage& st, int i, int j) const;
+  virtual void dynamics_jacobian(const Stage& st, StateSeg xk, InputSeg uk, StateMatrix& A,
+                                 InputMatrix& B) const;
+  /// The rows' second derivatives are nonzero only among z_k(c), z_k(c + 1), ... for
+  /// c = curved_begin() (none here); dynamics_hessian sets H's entries among those to
+  /// sum_i pi(i) phi_i'' at (x_k, u_k) (the others are not read).
+  virtual int curved_begin() const { return NX + kInputs; }
+  virtual void dynamics_hessian(StateSeg xk, InputSeg uk, StateSeg pi, StageHessian& H) const {}
+  /// The start of soft row i's slack at stage k (x holds the start's x_k and u_k): the start's
+  /// s (at least 0) where its row counts match, else 0.
+  virtual double start_slack(int k, int i, const double* x) const;
+
+  template <int n>
+  static Eigen::Map<const Eigen::Matrix<double, n, 1>> seg(const double* x, int offset) {
+    return Eigen::Map<const Eigen::Matrix<double, n, 1>>(x + offset);
+  }
 
   const OcpQp* qp_ = nullptr;
-  const OcpSolution* warm_ = nullptr;  ///< checked for sizes in set_problem
-  OcpSolution* out_ = nullptr;
+  const OcpSolution* start_ = nullptr;  ///< checked for sizes in set_problem
   std::vector<StageLayout> layout_;
+
+ private:
+  /// Calls emit(row, col, value) for every Jacobian entry, in one fixed order. x may be null
+  /// (structure pass): the x-dependent entries then get value 0.
+  template <typename Emit>
+  void for_each_jacobian(const double* x, Emit&& emit) const;
+  /// Same for the lower triangle of the Lagrangian Hessian (x, lambda null: structure pass).
+  template <typename Emit>
+  void for_each_hessian(const double* x, double obj_factor, const double* lambda,
+                        Emit&& emit) const;
+
+  bool multipliers_ = false;
+  OcpSolution* out_ = nullptr;
   int n_ = 0, m_ = 0, nnz_jac_ = 0, nnz_hess_ = 0;
   int terminal_row_ = -1;  ///< -1 when the terminal set is inactive
   bool finalized_ = false;
