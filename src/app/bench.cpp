@@ -8,6 +8,7 @@
 #include <Eigen/Cholesky>
 
 #include "quadmpc/common/statistics.hpp"
+#include "app/bench_common.hpp"
 #include "quadmpc/sim/closed_loop.hpp"
 #include "quadmpc/sim/controller_design.hpp"
 #include "quadmpc/sim/record_qps.hpp"
@@ -15,6 +16,11 @@
 
 namespace quadmpc::app {
 namespace {
+
+using bench_detail::fmt;
+using bench_detail::iteration_stats;
+using bench_detail::stats;
+using bench_detail::status_text;
 
 using Clock = std::chrono::steady_clock;
 constexpr double kU0RelativeTolerance = 1e-5;
@@ -24,18 +30,6 @@ double elapsed_us(Clock::time_point a) {
 }
 
 double median(const std::vector<double>& v) { return percentile(v, 0.5); }
-
-TimingStats stats(const std::vector<double>& per_qp_us) {
-  TimingStats t;
-  if (per_qp_us.empty()) return t;
-  t.median_us = median(per_qp_us);
-  t.p95_us = percentile(per_qp_us, 0.95);
-  double sum = 0.0;
-  for (double v : per_qp_us) sum += v;
-  t.mean_us = sum / static_cast<double>(per_qp_us.size());
-  t.max_us = *std::max_element(per_qp_us.begin(), per_qp_us.end());
-  return t;
-}
 
 std::string backend_name(SolverKind kind) { return std::string(enum_name(kind)); }
 
@@ -94,20 +88,6 @@ EndToEnd end_to_end(const Scenario& base, SolverKind kind, int repeats) {
   return e;
 }
 
-IterationStats iteration_stats(const std::vector<double>& its) {
-  IterationStats out;
-  if (its.empty()) return out;
-  out.median = median(its);
-  out.p95 = percentile(its, 0.95);
-  out.max = static_cast<int>(*std::max_element(its.begin(), its.end()));
-  return out;
-}
-
-std::string status_text(const solvers::SolveResult& r) {
-  return std::string(r.error != solvers::SolveError::kNone ? solvers::to_string(r.error)
-                                                           : solvers::to_string(r.status));
-}
-
 /// What the loop was doing at a recorded step (the events the slow QPs are sorted by).
 template <int NX>
 std::string qp_event(const sim::BasicRecordedQp<NX>& rec) {
@@ -164,12 +144,6 @@ ClosedLoopTail closed_loop_tail(const Scenario& sN, const sim::BasicControllerDe
   tail.fallbacks = r.summary.fallbacks;
   tail.terminal_relaxed = r.summary.terminal_relaxed_steps;
   return tail;
-}
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "app/bench_common.hpp"
 #include "quadmpc/app/bench.hpp"
 #include "quadmpc/common/statistics.hpp"
 #include "quadmpc/mpc/nmpc_controller.hpp"
@@ -14,6 +15,8 @@
 
 namespace quadmpc::app {
 namespace {
+
+using bench_detail::fmt;
 
 constexpr int NX = kFullStates;
 using Clock = std::chrono::steady_clock;
@@ -83,12 +86,6 @@ StepTimes fly(const Scenario& s, int runs, int every, std::vector<RecordedProble
   return out;
 }
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 }  // namespace
 
 NmpcBenchReport run_nmpc_bench(const Scenario& s, const NmpcBenchOptions& o,
@@ -122,9 +119,7 @@ NmpcBenchReport run_nmpc_bench(const Scenario& s, const NmpcBenchOptions& o,
       const double us = std::chrono::duration<double, std::micro>(Clock::now() - a).count();
       ++h.nlp_problems;
       if (!r.ok()) {
-        h.nlp_unsolved.push_back("step " + std::to_string(p.step) + ": " +
-                                 (r.error != solvers::SolveError::kNone ? std::string(to_string(r.error))
-                                                                         : std::string(to_string(r.status))) +
+        h.nlp_unsolved.push_back("step " + std::to_string(p.step) + ": " + bench_detail::status_text(r) +
                                  (r.detail.empty() ? "" : " (" + r.detail + ")"));
         continue;
       }
@@ -135,16 +130,9 @@ NmpcBenchReport run_nmpc_bench(const Scenario& s, const NmpcBenchOptions& o,
       if (p.rti_us > 0.0) ratios.push_back(us / p.rti_us);
       h.max_u0_difference = std::max(h.max_u0_difference, (sol.u[0] - p.u0).cwiseAbs().maxCoeff());
     }
+    h.nlp = bench_detail::stats(times);
+    h.nlp_iterations = bench_detail::iteration_stats(its);
     if (!times.empty()) {
-      h.nlp.median_us = percentile(times, 0.5);
-      h.nlp.p95_us = percentile(times, 0.95);
-      h.nlp.max_us = *std::max_element(times.begin(), times.end());
-      double sum = 0.0;
-      for (double t : times) sum += t;
-      h.nlp.mean_us = sum / static_cast<double>(times.size());
-      h.nlp_iterations.median = percentile(its, 0.5);
-      h.nlp_iterations.p95 = percentile(its, 0.95);
-      h.nlp_iterations.max = static_cast<int>(*std::max_element(its.begin(), its.end()));
       h.rti_at_nlp_steps_median_us = percentile(rti_times, 0.5);
       if (!ratios.empty()) h.nlp_over_rti_median = percentile(ratios, 0.5);
     }
