@@ -319,10 +319,11 @@ using IntListSlot = FixedListSlot<int, IntSlot, kIntegers>;
 struct Field {
   std::string name;
   MakeSlot make;
+  bool optional = false;  ///< a list item may leave it out (FieldMeta::optional)
 };
 
 /// A map of named keys. Decoding merges: keys not named keep their current values, unless
-/// `require_all` (an obstacle must state both its centre and its radius).
+/// `require_all` (an obstacle must state its centre and its radius; optional keys aside).
 class MapSlot : public Slot {
  public:
   explicit MapSlot(std::vector<Field> fields, bool require_all = false)
@@ -349,9 +350,9 @@ class MapSlot : public Slot {
     }
     if (require_all_) {
       for (std::size_t i = 0; i < fields_.size(); ++i)
-        if (seen[i] == nullptr)
+        if (seen[i] == nullptr && !fields_[i].optional)
           d.fail(node, join(path, fields_[i].name),
-                 "missing key (expected keys " + names() + ", got no '" + fields_[i].name + "')");
+                 "missing key (expected keys " + names(true) + ", got no '" + fields_[i].name + "')");
     }
   }
 
@@ -369,9 +370,11 @@ class MapSlot : public Slot {
     return fields_.size();
   }
 
-  std::string names() const {
+  /// The key names; `mark_optional`: the optional ones as "velocity (optional)".
+  std::string names(bool mark_optional = false) const {
     std::string s;
-    for (std::size_t i = 0; i < fields_.size(); ++i) s += (i == 0 ? "" : ", ") + fields_[i].name;
+    for (std::size_t i = 0; i < fields_.size(); ++i)
+      s += (i == 0 ? "" : ", ") + fields_[i].name + (mark_optional && fields_[i].optional ? " (optional)" : "");
     return s;
   }
 
@@ -476,8 +479,8 @@ class SlotBuilder {
  public:
   std::vector<Field> fields;
 
-  void number(std::string_view name, double& v, const FieldMeta&) {
-    add(name, [&v] { return std::make_unique<DoubleSlot>(v); });
+  void number(std::string_view name, double& v, const FieldMeta& m) {
+    add(name, [&v] { return std::make_unique<DoubleSlot>(v); }, m.optional);
   }
   void integer(std::string_view name, int& v, const FieldMeta&) {
     add(name, [&v] { return std::make_unique<IntSlot>(v); });
@@ -495,8 +498,8 @@ class SlotBuilder {
     add(name, [&v, names] { return std::make_unique<EnumSlot<Enum>>(v, names); });
   }
   template <std::size_t N>
-  void numbers(std::string_view name, std::array<double*, N> v, const FieldMeta&) {
-    add(name, [v] { return std::make_unique<NumberListSlot>(std::vector<double*>(v.begin(), v.end())); });
+  void numbers(std::string_view name, std::array<double*, N> v, const FieldMeta& m) {
+    add(name, [v] { return std::make_unique<NumberListSlot>(std::vector<double*>(v.begin(), v.end())); }, m.optional);
   }
   template <std::size_t N>
   void integers(std::string_view name, std::array<int*, N> v, const FieldMeta&) {
@@ -521,7 +524,9 @@ class SlotBuilder {
   }
 
  private:
-  void add(std::string_view name, MakeSlot make) { fields.push_back({std::string(name), std::move(make)}); }
+  void add(std::string_view name, MakeSlot make, bool optional = false) {
+    fields.push_back({std::string(name), std::move(make), optional});
+  }
 };
 
 template <class Item>
@@ -538,7 +543,8 @@ std::string MapListSlot<Item>::key_names() {
   Item::fields(b, item);
   std::string names;
   for (std::size_t i = 0; i < b.fields.size(); ++i)
-    names += (i == 0 ? "" : i + 1 == b.fields.size() ? " and " : ", ") + b.fields[i].name;
+    names += (i == 0 ? "" : i + 1 == b.fields.size() ? " and " : ", ") + b.fields[i].name +
+             (b.fields[i].optional ? " (optional)" : "");
   return names;
 }
 

@@ -1,6 +1,8 @@
 // `quadmpc schema`: the JSON Schema and the Markdown key table, walking the declaration.
 #include "quadmpc/scenario/schema.hpp"
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "scenario/detail.hpp"
@@ -51,6 +53,7 @@ class JsonSchemaWriter {
  public:
   Json properties = Json::object();
   std::vector<std::string> names;
+  std::vector<std::string> required;  ///< names without FieldMeta::optional
 
   void number(std::string_view name, const double& v, const FieldMeta& m) {
     Json j{{"type", "number"}};
@@ -101,8 +104,9 @@ class JsonSchemaWriter {
     JsonSchemaWriter w;
     Item::fields(w, item);
     Json object = w.object_schema("");
-    for (auto& [key, property] : object["properties"].items()) property.erase("default");
-    object["required"] = w.names;
+    for (auto& [key, property] : object["properties"].items())
+      if (std::find(w.required.begin(), w.required.end(), key) != w.required.end()) property.erase("default");
+    object["required"] = w.required;
     Json j{{"type", "array"}, {"items", object}};
     if (m.max_items != 0) j["maxItems"] = m.max_items;
     put(name, j, m, Json::array());
@@ -142,6 +146,7 @@ class JsonSchemaWriter {
     j["description"] = with_unit(m);
     j["default"] = value;
     names.emplace_back(name);
+    if (!m.optional) required.emplace_back(name);
     properties[std::string(name)] = std::move(j);
   }
 };
@@ -238,7 +243,7 @@ class MarkdownWriter {
     std::string& shape;
     std::string& checks;
     void add(std::string_view name, const std::string& what, const FieldMeta& m, bool is_list) {
-      shape += (shape.empty() ? "" : ", ") + std::string(name) + ": " + what;
+      shape += (shape.empty() ? "" : ", ") + std::string(name) + (m.optional ? " (optional)" : "") + ": " + what;
       const std::string c = constraint_text(m, is_list);
       if (!c.empty()) checks += (checks.empty() ? "" : "; ") + ("`" + std::string(name) + "` " + c);
     }

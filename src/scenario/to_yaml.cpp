@@ -1,5 +1,6 @@
 // Scenario -> YAML (every key, in the loader's format) and exact equality, both walking the one
 // declaration of the keys (Scenario::fields).
+#include <algorithm>
 #include <variant>
 
 #include "quadmpc/scenario/loader.hpp"
@@ -53,7 +54,12 @@ class YamlWriter {
   template <class Enum>
   void choice(std::string_view name, const Enum& v, const FieldMeta&) { leaf(name, std::string(enum_name(v))); }
   template <class T, std::size_t N>
-  void numbers(std::string_view name, const std::array<T*, N>& v, const FieldMeta&) { leaf(name, flow_list(v)); }
+  void numbers(std::string_view name, const std::array<T*, N>& v, const FieldMeta& m) {
+    // An optional list-item key at zero (a cylinder that stands still) is left out, so the
+    // resolved YAML of scenarios that do not use it reads as before.
+    if (m.optional && std::all_of(v.begin(), v.end(), [](const T* x) { return *x == T{}; })) return;
+    leaf(name, flow_list(v));
+  }
   template <class T, std::size_t N>
   void integers(std::string_view name, const std::array<T*, N>& v, const FieldMeta&) { leaf(name, flow_list(v)); }
   void poles(std::string_view name, const std::vector<std::complex<double>>& v, const FieldMeta&) {

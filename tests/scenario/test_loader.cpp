@@ -191,6 +191,24 @@ TEST(RoundTrip, WritesEveryKey) {
     EXPECT_NE(yaml.find(key), std::string::npos) << key;
 }
 
+TEST(Load, ObstacleVelocityIsOptionalAndWrittenOnlyWhenSet) {
+  // velocity may be left out (a cylinder that stands still); set, it loads, equality sees it, and
+  // the resolved YAML writes it back; at zero it is left out, so static scenarios read as before.
+  const Scenario s = load("obstacles:\n  - {center: [1, 2], radius: 0.5}\n  - {center: [3, 4], radius: 0.4, velocity: [0.2, -0.1]}\n");
+  ASSERT_EQ(s.obstacles.size(), 2u);
+  EXPECT_FALSE(s.obstacles[0].moving());
+  EXPECT_TRUE(s.obstacles[1].moving());
+  EXPECT_EQ(s.obstacles[1].vx, 0.2);
+  EXPECT_EQ(s.obstacles[1].vy, -0.1);
+  const std::string yaml = to_yaml(s);
+  EXPECT_NE(yaml.find("{center: [1, 2], radius: 0.5}"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("{center: [3, 4], radius: 0.4, velocity: [0.2, -0.1]}"), std::string::npos) << yaml;
+  EXPECT_EQ(load(yaml), s);
+  Scenario still = s;
+  still.obstacles[1].vx = still.obstacles[1].vy = 0.0;
+  EXPECT_FALSE(still == s);
+}
+
 TEST(Equality, EachFieldMatters) {
   const Scenario a;
   Scenario b;

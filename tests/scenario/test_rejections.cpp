@@ -48,9 +48,9 @@ const std::vector<BadInput> kBadInputs = {
    "bad.yaml:1:1: Vehicle: unknown key (expected one of name, seed, duration, gravity, vehicle, start, goal, "
    "obstacles, wind, noise, plant, controller, observer, forest; did you mean 'vehicle'?)"},
   {"UnknownObstacleKey", "obstacles:\n  - {centre: [5, 5], radius: 1}\n", {},
-   "bad.yaml:2:6: obstacles.0.centre: unknown key (expected one of center, radius; did you mean 'center'?)"},
+   "bad.yaml:2:6: obstacles.0.centre: unknown key (expected one of center, radius, velocity; did you mean 'center'?)"},
   {"MissingObstacleKey", "obstacles:\n  - {center: [5, 5]}\n", {},
-   "bad.yaml:2:5: obstacles.0.radius: missing key (expected keys center, radius, got no 'radius')"},
+   "bad.yaml:2:5: obstacles.0.radius: missing key (expected keys center, radius, velocity (optional), got no 'radius')"},
   {"DuplicateKey", "vehicle:\n  mass: 1\n  mass: 2\n", {},
    "bad.yaml:3:3: vehicle.mass: duplicate key (expected each key once, got a second 'mass'; the first is at "
    "line 2, column 3)"},

@@ -14,7 +14,7 @@
 //   group(name, doc, [&](auto& g) { ... }) (a map of keys declared in place)
 //   group(name, Struct&, doc)              (a map of keys declared by Struct::fields)
 //   list(name, std::vector<Item>&, meta)   (a list of maps declared by Item::fields, every key
-//                                           required in each item)
+//                                           required in each item unless its meta says optional)
 //   poles(name, std::vector<std::complex<double>>&, meta)  (numbers or [re, im] pairs)
 #include <array>
 #include <cstdint>
@@ -61,6 +61,7 @@ struct FieldMeta {
   std::string_view default_note = "";
   std::size_t max_items = 0;  ///< list(): at most this many items (0: no bound)
   std::size_t items = 0;      ///< poles(): exactly this many entries (0: any)
+  bool optional = false;      ///< a key of list() items that an item may leave out (its default stays)
 };
 
 /// The scenario names of an enum's values, in the order documented: specialise next to the enum

@@ -7,17 +7,23 @@
 
 namespace quadmpc {
 
-/// Vertical cylinder obstacle, infinite in z.
+/// Vertical cylinder obstacle, infinite in z, moving at a constant horizontal velocity: its
+/// centre at time t [s] is (cx, cy) + (vx, vy) t.
 struct Cylinder {
-  double cx = 0.0, cy = 0.0;  ///< centre [m]
+  double cx = 0.0, cy = 0.0;  ///< centre at t = 0 [m]
   double radius = 0.0;        ///< [m]
+  double vx = 0.0, vy = 0.0;  ///< velocity [m/s]
 
-  /// The keys of one obstacles list item (common/fields.hpp); both are required.
+  /// The keys of one obstacles list item (common/fields.hpp); center and radius are required.
   template <class Archive, class Self>
   static void fields(Archive& a, Self& c) {
-    a.numbers("center", std::array{&c.cx, &c.cy}, {.unit = "m", .doc = "centre (x, y)"});
+    a.numbers("center", std::array{&c.cx, &c.cy}, {.unit = "m", .doc = "centre (x, y) at t = 0"});
     a.number("radius", c.radius, {.unit = "m", .check = Check::positive(), .doc = "radius"});
+    a.numbers("velocity", std::array{&c.vx, &c.vy},
+              {.unit = "m/s", .doc = "velocity (vx, vy): the centre at t is center + velocity t", .optional = true});
   }
+  /// Whether it moves.
+  bool moving() const { return vx != 0.0 || vy != 0.0; }
 };
 
 namespace obstacles {

@@ -70,7 +70,7 @@ struct Scenario {
     });
     a.list("obstacles", s.obstacles,
            {.unit = "m", .doc = "vertical cylinders, infinite in z",
-            .note = "(the OCP's halfplane rows per stage); both keys required in each",
+            .note = "(the OCP's halfplane rows per stage); `center` and `radius` required in each",
             .default_note = "(paper.yaml: 6 cylinders)", .max_items = obstacles::kMaxObstacles});
     a.group("wind", s.wind, "the disturbance");
     a.group("noise", "measurement noise", [&](auto& g) {
