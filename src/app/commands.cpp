@@ -1,5 +1,6 @@
 #include "quadmpc/app/commands.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -194,7 +195,12 @@ std::optional<LogFiles> parse_log_files(const std::string& text) {
 void write_run(const std::filesystem::path& dir, const Scenario& s, const sim::RunResult& r, LogFiles logs) {
   std::filesystem::create_directories(dir);
   io::write_file_atomic(dir / "scenario.resolved.yaml", to_yaml(s));
-  if (logs == LogFiles::kFull) io::write_file_atomic(dir / "log.csv", sim::log_csv(r));
+  if (logs == LogFiles::kFull) {
+    io::write_file_atomic(dir / "log.csv", sim::log_csv(r));
+    if (!s.obstacles.empty()) io::write_file_atomic(dir / "halfplanes.csv", sim::halfplanes_csv(r));
+    if (std::any_of(s.obstacles.begin(), s.obstacles.end(), [](const Cylinder& c) { return c.moving(); }))
+      io::write_file_atomic(dir / "obstacles.csv", sim::obstacles_csv(s, r));
+  }
   io::write_file_atomic(dir / "summary.json", sim::summary_json(r.summary).dump(2) + "\n");
 }
 

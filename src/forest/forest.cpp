@@ -72,6 +72,15 @@ ForestLayout generate_forest(const ForestConfig& c, std::uint64_t seed, double i
     }
     if (!placed) break;  // too dense: the caller reports it (complete() is false)
   }
+  if (c.speed_max > 0.0) {  // a moving forest: the same layout, each cylinder with its velocity
+    Random motion(Random::derive(seed, kForestMotionStream));
+    for (Cylinder& o : f.obstacles) {
+      const double speed = draw(motion, c.speed_min, c.speed_max);
+      const double heading = motion.uniform(0.0, 2.0 * std::numbers::pi);
+      o.vx = speed * std::cos(heading);
+      o.vy = speed * std::sin(heading);
+    }
+  }
   return f;
 }
 

@@ -26,23 +26,26 @@ void convexify(std::span<const Cylinder> obstacles, double inflation, const Eige
                                 std::to_string(tilts.size()));
   }
   out.clear();
-  for (std::size_t i = 0; i < obstacles.size(); ++i) {
-    const Cylinder& cyl = obstacles[i];
-    const Eigen::Vector2d c(cyl.cx, cyl.cy);
-    const Eigen::Vector2d d = p_W - c;
-    const double dist = d.norm();
-    Eigen::Vector2d n = dist < kDegenerateDistance ? Eigen::Vector2d::UnitX().eval() : (d / dist).eval();
-    if (!tilts.empty() && tilts[i] != 0.0) {
-      const double ca = std::cos(tilts[i]), sa = std::sin(tilts[i]);
-      n = Eigen::Vector2d(ca * n.x() - sa * n.y(), sa * n.x() + ca * n.y());
-      n.normalize();  // keep unit length to the last bit
-    }
-    Halfplane h;
-    h.normal = n;
-    h.offset = n.dot(c) + cyl.radius + inflation;
-    h.obstacle = static_cast<int>(i);
-    out.push_back(h);
+  for (std::size_t i = 0; i < obstacles.size(); ++i)
+    out.push_back(tangent_halfplane(obstacles[i], inflation, p_W, tilts.empty() ? 0.0 : tilts[i], static_cast<int>(i)));
+}
+
+Halfplane tangent_halfplane(const Cylinder& cyl, double inflation, const Eigen::Vector2d& p_W, double tilt,
+                            int index) {
+  const Eigen::Vector2d c(cyl.cx, cyl.cy);
+  const Eigen::Vector2d d = p_W - c;
+  const double dist = d.norm();
+  Eigen::Vector2d n = dist < kDegenerateDistance ? Eigen::Vector2d::UnitX().eval() : (d / dist).eval();
+  if (tilt != 0.0) {
+    const double ca = std::cos(tilt), sa = std::sin(tilt);
+    n = Eigen::Vector2d(ca * n.x() - sa * n.y(), sa * n.x() + ca * n.y());
+    n.normalize();  // keep unit length to the last bit
   }
+  Halfplane h;
+  h.normal = n;
+  h.offset = n.dot(c) + cyl.radius + inflation;
+  h.obstacle = index;
+  return h;
 }
 
 void draw_tilts(Random& rng, double max_tilt, int count, std::vector<double>& out) {
@@ -55,6 +58,15 @@ double clearance(std::span<const Cylinder> obstacles, double inflation, const Ei
   for (const Cylinder& cyl : obstacles) {
     const double d = (p_W - Eigen::Vector2d(cyl.cx, cyl.cy)).norm() - (cyl.radius + inflation);
     best = std::min(best, d);
+  }
+  return best;
+}
+
+double clearance(std::span<const Cylinder> obstacles, double inflation, const Eigen::Vector2d& p_W, double t) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Cylinder& cyl : obstacles) {
+    const Cylinder now = cyl.at(t);
+    best = std::min(best, (p_W - Eigen::Vector2d(now.cx, now.cy)).norm() - (now.radius + inflation));
   }
   return best;
 }

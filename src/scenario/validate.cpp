@@ -216,6 +216,9 @@ void check_forest(const ForestConfig& f, const Checker& check) {
   if (!(f.wind_max >= f.wind_min))
     check.fail("forest.wind.1", "out of range (expected >= forest.wind.0 = " + format_double(f.wind_min) +
                                     " m/s^2, got " + format_double(f.wind_max) + ")");
+  if (!(f.speed_max >= f.speed_min))
+    check.fail("forest.speed.1", "out of range (expected >= forest.speed.0 = " + format_double(f.speed_min) +
+                                    " m/s, got " + format_double(f.speed_max) + ")");
 }
 
 }  // namespace

@@ -143,7 +143,7 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
     lap(profile.observer);
 
     // 3. Halfplanes, stage and intermediate goal about the estimated position.
-    const planner::Plan& plan = planner.plan(row.x_hat.head<2>());
+    const planner::Plan& plan = planner.plan(row.x_hat.head<2>(), row.t);
     facts.switched = plan.switched;
     row.goal = plan.goal_W;
     row.stage = plan.stage2 ? 2 : 1;
@@ -208,9 +208,10 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
     InputVector u = out.u;
     if (!u.allFinite()) u.setZero();  // the controller guarantees finiteness; never trust blindly
     row.F = rotor_forces<NX>(u, design.params.hover_force(), max_force, cfg.tilt_compensation, x_hat);
-    row.clearance = obstacles::clearance(s.obstacles, s.vehicle.radius, x.head<2>());
+    row.clearance = obstacles::clearance(s.obstacles, s.vehicle.radius, x.head<2>(), row.t);
     if (on_step) on_step(row, *controller);
     recorder.record(row, facts);
+    if (plan.first_stage) recorder.record_halfplanes(*plan.first_stage);
     lap(profile.logging);
 
     // 7. Plant: the rotors follow the commanded forces, the wind is held over the period.

@@ -139,6 +139,9 @@ planner::PlannerSettings planner_settings(const Scenario& s, const BasicControll
   p.inflation = d.inflation;
   p.random_tilt = s.controller.random_tilt;
   p.switch_margin = s.controller.stage2_switch_margin;
+  p.dt = s.controller.dt;
+  p.stage1_horizon = s.controller.stage1_horizon;
+  p.stage2_horizon = s.controller.stage2_horizon;
   p.terminal_level = s.controller.stage2_terminal_level;
   p.max_tilt = s.controller.max_tilt;
   p.P = d.dare.P;

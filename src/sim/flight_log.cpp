@@ -86,6 +86,41 @@ void append_csv_row(std::string& out, const LogRow& r) {
   out += '\n';
 }
 
+std::string halfplanes_csv(const RunResult& r) {
+  std::string out = "t,id,normal_x,normal_y,offset\n";
+  out.reserve(r.halfplanes.size() * 80 + out.size());
+  for (const LoggedHalfplane& h : r.halfplanes) {
+    io::append_double(out, r.log[static_cast<std::size_t>(h.step)].t);
+    out += ',';
+    out += std::to_string(h.obstacle);
+    for (double v : {h.normal.x(), h.normal.y(), h.offset}) {
+      out += ',';
+      io::append_double(out, v);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string obstacles_csv(const Scenario& s, const RunResult& r) {
+  std::string out = "t,id,x,y,radius\n";
+  out.reserve(r.log.size() * s.obstacles.size() * 60 + out.size());
+  for (const LogRow& row : r.log) {
+    for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+      const Cylinder c = s.obstacles[i].at(row.t);
+      io::append_double(out, row.t);
+      out += ',';
+      out += std::to_string(i);
+      for (double v : {c.cx, c.cy, c.radius}) {
+        out += ',';
+        io::append_double(out, v);
+      }
+      out += '\n';
+    }
+  }
+  return out;
+}
+
 std::string log_csv(const RunResult& r) {
   std::string out;
   out.reserve(r.log.size() * 1200 + 2000);
@@ -140,11 +175,17 @@ nlohmann::json summary_json(const Summary& s) {
 FlightRecorder::FlightRecorder(const Scenario& s, int steps)
     : goal_W_(s.goal_position), goal_tolerance_(s.goal_tolerance), dt_(s.controller.dt) {
   result_.log.reserve(static_cast<std::size_t>(steps));
+  result_.halfplanes.reserve(static_cast<std::size_t>(steps) * s.obstacles.size());
   solve_times_.reserve(static_cast<std::size_t>(steps));
   Summary& sum = result_.summary;
   sum.name = s.name;
   sum.seed = s.seed;
   sum.min_clearance = std::numeric_limits<double>::infinity();
+}
+
+void FlightRecorder::record_halfplanes(const obstacles::FreeRegion& region) {
+  const int step = static_cast<int>(result_.log.size()) - 1;
+  for (const obstacles::Halfplane& h : region) result_.halfplanes.push_back({step, h.obstacle, h.normal, h.offset});
 }
 
 void FlightRecorder::record(const LogRow& row, const StepFacts& facts) {

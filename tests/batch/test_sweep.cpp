@@ -371,7 +371,9 @@ TEST(Sweep, ThreadAndProcessWorkersWriteTheSameFiles) {
       EXPECT_EQ(ok, 4);
       EXPECT_FALSE(has_tmp(o.out));
       const auto files = sweep_files(o.out);
-      EXPECT_EQ(files.size(), 4u * 3u + 4u + 1u);  // 4 run folders, 4 .error files, sweep.csv
+      // 4 run folders (log.csv, summary.json, scenario.resolved.yaml, halfplanes.csv), 4 .error
+      // files, sweep.csv
+      EXPECT_EQ(files.size(), 4u * 4u + 4u + 1u);
       if (reference.empty()) reference = files;
       else EXPECT_EQ(files, reference) << "workers " << static_cast<int>(workers) << ", jobs " << jobs;
     }

@@ -62,6 +62,34 @@ TEST(Forest, SameSeedSameForestOtherSeedOtherForest) {
   EXPECT_EQ(first_x.size(), 50u);  // every seed a different forest
 }
 
+TEST(Forest, AMovingForestIsTheStandingLayoutWithSeededVelocities) {
+  ForestConfig standing = dense_config();
+  ForestConfig moving = standing;
+  moving.speed_min = 0.1;
+  moving.speed_max = 0.3;
+  double heading_sum_x = 0.0, heading_sum_y = 0.0;
+  int n = 0;
+  for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+    const auto a = forest::generate_forest(standing, seed, kInflation);
+    const auto b = forest::generate_forest(moving, seed, kInflation);
+    EXPECT_TRUE(same(a, b)) << "seed " << seed;  // the motion has its own stream
+    EXPECT_TRUE(same(b, forest::generate_forest(moving, seed, kInflation)));
+    for (std::size_t i = 0; i < b.obstacles.size(); ++i) {
+      EXPECT_FALSE(a.obstacles[i].moving());
+      const double speed = std::hypot(b.obstacles[i].vx, b.obstacles[i].vy);
+      EXPECT_GE(speed, 0.1 - 1e-15);
+      EXPECT_LE(speed, 0.3 + 1e-15);
+      heading_sum_x += b.obstacles[i].vx / speed;
+      heading_sum_y += b.obstacles[i].vy / speed;
+      ++n;
+    }
+  }
+  // Directions uniform on the circle: the mean unit vector of n draws has std 1/sqrt(2n) per axis.
+  ASSERT_GT(n, 200);
+  EXPECT_LT(std::abs(heading_sum_x / n), 4.0 / std::sqrt(2.0 * n));
+  EXPECT_LT(std::abs(heading_sum_y / n), 4.0 / std::sqrt(2.0 * n));
+}
+
 TEST(Forest, GuaranteesHoldOverManySeeds) {
   const ForestConfig c = dense_config();
   std::set<int> counts;
@@ -215,6 +243,10 @@ TEST(ForestScenario, BadForestKeysAreOneLineErrors) {
             "--set:1:16: forest.radius.0: out of range (expected > 0 m, got 0)");
   EXPECT_EQ(error_of(kForestYaml, {"forest.wind=[1,.nan]"}),
             "--set:1:16: forest.wind.1: non-finite number (expected a finite number, got '.nan')");
+  EXPECT_EQ(error_of(kForestYaml, {"forest.speed=[0.3,0.1]"}),
+            "--set:1:19: forest.speed.1: out of range (expected >= forest.speed.0 = 0.3 m/s, got 0.1)");
+  EXPECT_EQ(error_of(kForestYaml, {"forest.speed=[-0.1,0.1]"}),
+            "--set:1:15: forest.speed.0: out of range (expected >= 0 m/s, got -0.1)");
   EXPECT_EQ(error_of(kForestYaml, {"forest.count=[1.5,3]"}),
             "--set:1:15: forest.count.0: wrong type (expected an integer, got '1.5')");
   EXPECT_EQ(error_of(kForestYaml, {"forest.corridor_segments=0"}),
@@ -222,7 +254,7 @@ TEST(ForestScenario, BadForestKeysAreOneLineErrors) {
   EXPECT_EQ(error_of("forest: {enabeld: true}\n"),
             "f.yaml:1:10: forest.enabeld: unknown key (expected one of enabled, count, radius, spacing, "
             "corridor_width, corridor_segments, corridor_lateral, length, width, goal_y, altitude, "
-            "endpoint_clearance, wind; did you mean 'enabled'?)");
+            "endpoint_clearance, wind, speed; did you mean 'enabled'?)");
   // Checked even when the forest is off: strict means strict.
   EXPECT_EQ(error_of("forest: {spacing: -1}\n"),
             "f.yaml:1:19: forest.spacing: out of range (expected >= 0 m, got -1)");

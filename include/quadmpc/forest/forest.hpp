@@ -20,6 +20,9 @@ namespace quadmpc::forest {
 /// Stream id of the forest's draws: Random(Random::derive(seed, kForestStream)). The closed
 /// loop uses streams 1 (noise), 2 (halfplane tilts) and 3 (fault injection).
 inline constexpr std::uint64_t kForestStream = 4;
+/// Stream of the cylinders' velocities (forest.speed), drawn after the layout so that a standing
+/// forest is the same with or without motion: Random(Random::derive(seed, kForestMotionStream)).
+inline constexpr std::uint64_t kForestMotionStream = 7;
 /// Draws per cylinder before the generator gives up (the forest is then too dense).
 inline constexpr int kAttemptsPerCylinder = 2000;
 

@@ -23,6 +23,7 @@ struct ForestConfig {
   double endpoint_clearance = 1.0;  ///< start/goal to inflated cylinder surface, at least [m]
   double wind_min = 0.0, wind_max = 0.0;  ///< horizontal wind magnitude [m/s^2], uniform;
                                           ///< direction uniform in [0, 2 pi)
+  double speed_min = 0.0, speed_max = 0.0;  ///< cylinder speed [m/s], uniform; direction uniform
 
   /// The forest.* keys (common/fields.hpp). The order of each [min, max] pair is checked by the
   /// scenario validation.
@@ -61,6 +62,11 @@ struct ForestConfig {
     a.numbers("wind", std::array{&f.wind_min, &f.wind_max},
               {.unit = "m/s^2", .check = Check::non_negative(),
                .doc = "horizontal wind magnitude `[min, max]`, uniform; direction uniform in [0, 2 pi); vertical wind 0",
+               .note = "min <= max"});
+    a.numbers("speed", std::array{&f.speed_min, &f.speed_max},
+              {.unit = "m/s", .check = Check::non_negative(),
+               .doc = "each cylinder's speed `[min, max]`, uniform, in a direction uniform in [0, 2 pi) (a moving "
+                      "forest: the corridor is clear at t = 0 only)",
                .note = "min <= max"});
   }
 };

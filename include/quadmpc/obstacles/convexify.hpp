@@ -25,6 +25,11 @@ namespace quadmpc::obstacles {
 void convexify(std::span<const Cylinder> obstacles, double inflation, const Eigen::Vector2d& p_W,
                std::span<const double> tilts, FreeRegion& out);
 
+/// The halfplane of one cylinder, as convexify builds it (tilt [rad], 0 for none); `index` is
+/// the obstacle's index, recorded in the halfplane.
+Halfplane tangent_halfplane(const Cylinder& cylinder, double inflation, const Eigen::Vector2d& p_W, double tilt,
+                            int index);
+
 /// Fills out with count tilt angles uniform in [-max_tilt, max_tilt) [rad], drawn in order from
 /// rng (deterministic for a seed). Reuses out's capacity (no allocation once it is large enough).
 void draw_tilts(Random& rng, double max_tilt, int count, std::vector<double>& out);
@@ -32,5 +37,8 @@ void draw_tilts(Random& rng, double max_tilt, int count, std::vector<double>& ou
 /// True clearance [m]: min over cylinders of |p_W - c| - (radius + inflation), the distance to
 /// the nearest inflated surface (negative inside one = collision). +infinity with no obstacles.
 double clearance(std::span<const Cylinder> obstacles, double inflation, const Eigen::Vector2d& p_W);
+
+/// The same at time t [s], every cylinder at its centre of that instant (Cylinder::at).
+double clearance(std::span<const Cylinder> obstacles, double inflation, const Eigen::Vector2d& p_W, double t);
 
 }  // namespace quadmpc::obstacles

@@ -24,6 +24,8 @@ struct Cylinder {
   }
   /// Whether it moves.
   bool moving() const { return vx != 0.0 || vy != 0.0; }
+  /// The same cylinder with its centre at time t [s] (a standing one is itself to the bit).
+  Cylinder at(double t) const { return Cylinder{cx + vx * t, cy + vy * t, radius, vx, vy}; }
 };
 
 namespace obstacles {

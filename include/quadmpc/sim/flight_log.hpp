@@ -10,6 +10,7 @@
 
 #include "quadmpc/common/types.hpp"
 #include "quadmpc/mpc/controller.hpp"
+#include "quadmpc/obstacles/free_region.hpp"
 #include "quadmpc/scenario/scenario.hpp"
 
 namespace quadmpc::sim {
@@ -103,14 +104,32 @@ struct LoopProfile {
   double summary = 0.0;     ///< the summary after the last step
 };
 
+/// One halfplane n' p >= offset [m] the QP got for its first predicted stage at a step
+/// (halfplanes.csv): the controller's own, randomly tilted view of one obstacle.
+struct LoggedHalfplane {
+  int step = 0;       ///< row of log.csv
+  int obstacle = -1;  ///< index in the scenario's obstacles
+  Eigen::Vector2d normal = Eigen::Vector2d::UnitX();
+  double offset = 0.0;  ///< [m]
+};
+
 struct RunResult {
   std::vector<LogRow> log;
+  std::vector<LoggedHalfplane> halfplanes;  ///< every step's, in step order
   Summary summary;
   LoopProfile profile;
 };
 
 /// log.csv text of a run (header and one row per step).
 std::string log_csv(const RunResult& r);
+
+/// halfplanes.csv text of a run: t [s], id, normal_x, normal_y, offset [m], one row per halfplane
+/// of each step's first predicted stage.
+std::string halfplanes_csv(const RunResult& r);
+
+/// obstacles.csv text of a run: t [s], id, x, y, radius [m], every obstacle's centre at each
+/// step's time (the scenario's obstacles, Cylinder::at).
+std::string obstacles_csv(const Scenario& s, const RunResult& r);
 
 /// A finite number as itself, anything else as JSON null (summary.json, analyze --json).
 nlohmann::json number_or_null(double v);
@@ -132,6 +151,8 @@ class FlightRecorder {
  public:
   FlightRecorder(const Scenario& s, int steps);
   void record(const LogRow& row, const StepFacts& facts);
+  /// The halfplanes of the step just recorded (its first predicted stage).
+  void record_halfplanes(const obstacles::FreeRegion& region);
   /// The finished run: `x_final` is the plant state after the last period, `injected_faults` the
   /// solves corrupted on purpose, `wall_time_s` the flight's wall-clock time [s].
   RunResult finish(const PlantState& x_final, int injected_faults, double wall_time_s);
