@@ -1,6 +1,7 @@
 #include "quadmpc/app/profile.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "quadmpc/common/statistics.hpp"
@@ -39,16 +40,14 @@ std::vector<std::pair<std::string, double>> one_flight(const Scenario& s, int& s
           {"log.csv and summary.json text", logs}};
 }
 
-}  // namespace
 
-ProfileReport profile_scenario(const Scenario& s, const ProfileOptions& options) {
+using Flight = std::vector<std::pair<std::string, double>>;
+
+/// The report of flights of one scenario: per part the median over the flights.
+ProfileReport medians(const Scenario& s, int steps, const std::vector<Flight>& flights) {
   ProfileReport report;
   report.scenario = s.name;
-  report.runs = options.runs;
-  int steps = 0;
-  (void)one_flight(s, steps);  // warm-up: first-touch memory and caches are not counted
-  std::vector<std::vector<std::pair<std::string, double>>> flights;
-  for (int i = 0; i < options.runs; ++i) flights.push_back(one_flight(s, steps));
+  report.runs = static_cast<int>(flights.size());
   report.steps = steps;
   std::vector<double> totals;
   for (const auto& f : flights) {
@@ -64,6 +63,74 @@ ProfileReport profile_scenario(const Scenario& s, const ProfileOptions& options)
   report.flight_s = percentile(totals, 0.5);
   return report;
 }
+
+/// Median per step [us] of a part, or of the sum of several.
+double per_step_us(const ProfileReport& r, std::initializer_list<const char*> parts) {
+  double v = 0.0;
+  for (const auto& [name, seconds] : r.parts)
+    for (const char* p : parts)
+      if (name == p) v += seconds;
+  return r.steps > 0 ? 1e6 * v / r.steps : 0.0;
+}
+
+struct Comparison {
+  const char* label;
+  std::initializer_list<const char*> parts;
+};
+const Comparison kComparisons[] = {
+    {"planner", {"planner"}},
+    {"QP solver", {"QP solver"}},
+    {"controller (around the solves)", {"controller (around the solves)"}},
+    {"planner + controller + QP solver", {"planner", "controller (around the solves)", "QP solver"}},
+};
+
+}  // namespace
+
+ProfileReport profile_scenario(const Scenario& s, const ProfileOptions& options) {
+  int steps = 0;
+  (void)one_flight(s, steps);  // warm-up: first-touch memory and caches are not counted
+  std::vector<Flight> flights;
+  for (int i = 0; i < options.runs; ++i) flights.push_back(one_flight(s, steps));
+  return medians(s, steps, flights);
+}
+
+TwinProfile profile_standing_twin(const Scenario& s, const ProfileOptions& options) {
+  Scenario standing = s;
+  standing.name = s.name + " (standing)";
+  for (Cylinder& c : standing.obstacles) c.vx = c.vy = 0.0;
+  int steps_m = 0, steps_s = 0;
+  (void)one_flight(s, steps_m);
+  (void)one_flight(standing, steps_s);
+  std::vector<Flight> moving_flights, standing_flights;
+  for (int i = 0; i < options.runs; ++i) {  // in turn, so both meet the same machine
+    moving_flights.push_back(one_flight(s, steps_m));
+    standing_flights.push_back(one_flight(standing, steps_s));
+  }
+  return {medians(s, steps_m, moving_flights), medians(standing, steps_s, standing_flights)};
+}
+
+std::string profile_text(const TwinProfile& r) {
+  std::string out = profile_text(r.moving) + profile_text(r.standing);
+  out += "  per step us                          moving    standing   moving / standing\n";
+  char buf[160];
+  for (const Comparison& c : kComparisons) {
+    const double m = per_step_us(r.moving, c.parts), st = per_step_us(r.standing, c.parts);
+    std::snprintf(buf, sizeof buf, "  %-34s %8.2f %11.2f %12.2f\n", c.label, m, st, st > 0.0 ? m / st : 0.0);
+    out += buf;
+  }
+  return out;
+}
+
+nlohmann::json profile_json(const TwinProfile& r) {
+  nlohmann::json j{{"moving", profile_json(r.moving)}, {"standing", profile_json(r.standing)}};
+  j["per_step_us"] = nlohmann::json::array();
+  for (const Comparison& c : kComparisons) {
+    const double m = per_step_us(r.moving, c.parts), st = per_step_us(r.standing, c.parts);
+    j["per_step_us"].push_back({{"part", c.label}, {"moving", m}, {"standing", st}, {"ratio", sim::number_or_null(st > 0.0 ? m / st : NAN)}});
+  }
+  return j;
+}
+
 
 std::string profile_text(const ProfileReport& r) {
   std::string out = "quadmpc profile: " + r.scenario + ", " + std::to_string(r.steps) + " steps per flight (medians of " +

@@ -314,6 +314,17 @@ int run_bench(const BenchCliOptions& o) {
 
 int run_profile(const CommonOptions& o, const quadmpc::app::ProfileOptions& options, bool json) {
   const auto loaded = quadmpc::app::load(o.scenario, o.sets);
+  if (options.standing_twin) {
+    const auto& obstacles = loaded.scenario.obstacles;
+    if (std::none_of(obstacles.begin(), obstacles.end(), [](const quadmpc::Cylinder& c) { return c.moving(); }))
+      throw quadmpc::InputError("--standing-twin", 0, 0, "",
+                                "no obstacle of " + loaded.scenario.name +
+                                    " moves (expected a scenario with obstacles[i].velocity or forest.speed)");
+    const auto report = quadmpc::app::profile_standing_twin(loaded.scenario, options);
+    if (json) std::cout << quadmpc::app::profile_json(report).dump(2) << "\n";
+    else std::cout << quadmpc::app::profile_text(report);
+    return kExitOk;
+  }
   const auto report = quadmpc::app::profile_scenario(loaded.scenario, options);
   if (json) std::cout << quadmpc::app::profile_json(report).dump(2) << "\n";
   else std::cout << quadmpc::app::profile_text(report);
@@ -516,6 +527,10 @@ int main(int argc, char** argv) {
   profile->add_option("--runs", profile_options.runs, "timed flights, median kept per part (default 10)")
       ->check(CLI::PositiveNumber);
   profile->add_flag("--json", profile_json_out, "one JSON object on stdout");
+  profile->add_flag("--standing-twin", profile_options.standing_twin,
+                    "also profile the same scenario with every obstacle standing still (velocity 0), the two "
+                    "flown in turn, and print the per-step cost of the moving obstacles' per-stage halfplanes "
+                    "against the standing one's shared region");
 
   bool schema_markdown = false;
   CLI::App* schema = app.add_subcommand(

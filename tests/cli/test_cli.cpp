@@ -188,6 +188,29 @@ TEST(Cli, ProfilePrintsEveryPartOfAFlight) {
   EXPECT_EQ(lines(bad.err), 1) << bad.err;
 }
 
+TEST(Cli, ProfileStandingTwinComparesMovingAndStandingObstacles) {
+  const std::string scenario = std::string(QUADMPC_SOURCE_DIR) + "/scenarios/moving_crossing.yaml";
+  const Result r = run("profile " + scenario + " --set duration=2 --runs 1 --standing-twin --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["moving"]["scenario"], "moving_crossing");
+  EXPECT_EQ(j["standing"]["scenario"], "moving_crossing (standing)");
+  ASSERT_EQ(j["per_step_us"].size(), 4u);
+  for (const auto& p : j["per_step_us"]) {
+    const double m = p["moving"].get<double>(), st = p["standing"].get<double>();
+    EXPECT_GT(m, 0.0) << p["part"];
+    EXPECT_GT(st, 0.0) << p["part"];
+    EXPECT_DOUBLE_EQ(p["ratio"].get<double>(), m / st) << p["part"];
+  }
+  const Result t = run("profile " + scenario + " --set duration=1 --runs 1 --standing-twin");
+  ASSERT_EQ(t.status, 0) << t.err;
+  EXPECT_NE(t.out.find("moving / standing"), std::string::npos) << t.out;
+  const Result standing = run("profile --set duration=1 --runs 1 --standing-twin");  // the paper forest stands
+  EXPECT_EQ(standing.status, 2);
+  EXPECT_EQ(lines(standing.err), 1) << standing.err;
+  EXPECT_NE(standing.err.find("no obstacle of paper_forest moves"), std::string::npos) << standing.err;
+}
+
 TEST(Cli, BenchPrintsFiguresForEveryBackendAndRejectsBadInput) {
   // A small bench (5 QPs at N = 5, one repeat, a 3 s flight): the figures are there and sane;
   // whether one backend is faster is not a pass/fail question.
