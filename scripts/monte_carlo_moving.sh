@@ -3,8 +3,9 @@
 # (scenarios/moving_forest.yaml: random_forest.yaml with each cylinder at 0 to 0.3 m/s in a
 # random direction), summaries only; then every flight that collided or missed the goal is flown
 # again with its full logs (the same log: same scenario and seed) and explained, one line each.
-#   scripts/monte_carlo_moving.sh [-n FLIGHTS] [-j JOBS] [-b BINARY] [-s 'KEY=V ...'] [OUT]
-# defaults: 1000 flights, 2 jobs, build/quadmpc, OUT=runs/monte_carlo_moving. For the nonlinear
+#   scripts/monte_carlo_moving.sh [-n FLIGHTS] [-j JOBS] [-b BINARY] [-f SCENARIO] [-s 'KEY=V ...'] [OUT]
+# defaults: 1000 flights, 2 jobs, build/quadmpc, scenarios/moving_forest.yaml,
+# OUT=runs/monte_carlo_moving. For the nonlinear
 # MPC: -s 'controller.type=nmpc controller.model=full'. Prints the sweep's wall time, the goal
 # rate, collisions, solver failures and fallbacks, then per collision its time, the cylinder,
 # its speed and the closing speed, and the cause:
@@ -18,18 +19,18 @@
 # cylinder's inflated disk is within 0.5 m of the goal at the end or was in the last 5 s.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-n=1000 jobs=2 bin=build/quadmpc extra=()
-while getopts "n:j:b:s:" opt; do
+n=1000 jobs=2 bin=build/quadmpc scenario=scenarios/moving_forest.yaml extra=()
+while getopts "n:j:b:f:s:" opt; do
   case "$opt" in
-    n) n=$OPTARG ;; j) jobs=$OPTARG ;; b) bin=$OPTARG ;;
+    n) n=$OPTARG ;; j) jobs=$OPTARG ;; b) bin=$OPTARG ;; f) scenario=$OPTARG ;;
     s) for kv in $OPTARG; do extra+=(--set "$kv"); done ;;
-    *) echo "usage: scripts/monte_carlo_moving.sh [-n FLIGHTS] [-j JOBS] [-b BINARY] [-s 'KEY=V ...'] [OUT]" >&2; exit 2 ;;
+    *) echo "usage: scripts/monte_carlo_moving.sh [-n FLIGHTS] [-j JOBS] [-b BINARY] [-f SCENARIO] [-s 'KEY=V ...'] [OUT]" >&2; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
 out=${1:-runs/monte_carlo_moving}
 mkdir -p "$out"
-cmd=("$bin" sweep scenarios/moving_forest.yaml "${extra[@]}" --seeds "1..$n" --jobs "$jobs" --logs none --quiet --out "$out")
+cmd=("$bin" sweep "$scenario" "${extra[@]}" --seeds "1..$n" --jobs "$jobs" --logs none --quiet --out "$out")
 echo "== ${cmd[*]}"
 start=$(date +%s.%N)
 "${cmd[@]}" > "$out/sweep_table.txt"
