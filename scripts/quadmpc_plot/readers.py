@@ -8,12 +8,13 @@ import numpy as np
 
 
 class PlotError(Exception):
-    """An input problem, reported as one line: `plot: <path>: <what>`."""
+    """An input problem, reported as one line: `plot: <path>: <what>`, or with a line number
+    (line=N) `plot: <path>:<N>: <what>`."""
 
-    def __init__(self, path, what):
-        super().__init__(f"{path}: {what}")
-        self.path = str(path)
+    def __init__(self, path, what, line=None):
+        self.path = str(path) if line is None else f"{path}:{line}"
         self.what = what
+        super().__init__(f"{self.path}: {what}")
 
 
 # --------------------------------------------------------------------------------------------
@@ -273,7 +274,8 @@ class Scenario:
             obstacles = []
         if not isinstance(obstacles, list):
             raise PlotError(path, "obstacles: expected a list")
-        self.obstacles = []  # (cx, cy, radius)
+        self.obstacles = []  # (cx, cy, radius): the centre at t = 0
+        self.velocities = []  # (vx, vy) [m/s] of each obstacle: (0, 0) when the key is left out
         for k, o in enumerate(obstacles):
             c = o.get("center") if isinstance(o, dict) else None
             r = o.get("radius") if isinstance(o, dict) else None
@@ -281,7 +283,22 @@ class Scenario:
                     and isinstance(r, (int, float))):
                 raise PlotError(path, f"obstacles.{k}: expected {{center: [x, y], radius: r}}")
             self.obstacles.append((float(c[0]), float(c[1]), float(r)))
+            v = o.get("velocity")
+            if v is None:
+                v = [0.0, 0.0]
+            if not (isinstance(v, list) and len(v) == 2 and all(_finite(e) for e in v)):
+                raise PlotError(path, f"obstacles.{k}.velocity: expected [vx, vy] (2 numbers, m/s)")
+            self.velocities.append((float(v[0]), float(v[1])))
         self.tree = tree
+
+    @property
+    def moving(self):
+        """Whether some obstacle has a nonzero velocity."""
+        return any(vx != 0.0 or vy != 0.0 for vx, vy in self.velocities)
+
+    def obstacles_at(self, t):
+        """(cx, cy, radius) of each obstacle at time t [s]: center + velocity * t."""
+        return [(cx + vx * t, cy + vy * t, r) for (cx, cy, r), (vx, vy) in zip(self.obstacles, self.velocities)]
 
     @property
     def inflation(self):
@@ -363,6 +380,10 @@ def _csv_rows(text, path):
         raise PlotError(path, f"malformed CSV ({e})")
 
 
+def _finite(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
 def _is_float(c):
     try:
         float(c)
@@ -441,3 +462,171 @@ def number_or_none(cell):
     except ValueError:
         return None
     return v if math.isfinite(v) else None
+
+
+# --------------------------------------------------------------------------------------------
+# obstacles.csv and halfplanes.csv (moving obstacles): rows keyed by a t of log.csv and an
+# obstacle id. Every problem is located: `plot: <path>:<line>: <what was expected>`.
+
+class _StepTimes:
+    """The t column of log.csv; index(t) is the step whose t it is (within a thousandth of the
+    smallest step, so a t written with fewer digits still matches), or None."""
+
+    def __init__(self, t):
+        self.t = np.asarray(t, float)
+        d = np.diff(self.t)
+        self.tol = 1e-3 * float(d.min()) if d.size and float(d.min()) > 0 else 1e-9
+
+    def index(self, t):
+        k = int(np.searchsorted(self.t, t))
+        best = None
+        for j in (k - 1, k):
+            if 0 <= j < self.t.size and abs(self.t[j] - t) <= self.tol:
+                if best is None or abs(self.t[j] - t) < abs(self.t[best] - t):
+                    best = j
+        return best
+
+
+def _table(path, header):
+    """(line number, cells) of each non-blank data row of a CSV file whose header must be `header`."""
+    text = _read_text(path)
+    want = ",".join(header)
+    if text.strip() == "":
+        raise PlotError(path, f"expected the header {want}, got an empty file", line=1)
+    if "\0" in text:
+        raise PlotError(path, "expected text, got a NUL byte (not a text file)",
+                        line=text[:text.index("\0")].count("\n") + 1)
+    reader = csv.reader(text.splitlines())
+    rows = []
+    try:
+        for r in reader:
+            rows.append(r)
+    except csv.Error as e:
+        raise PlotError(path, f"expected CSV ({e})", line=reader.line_num)
+    got = [h.strip() for h in rows[0]]
+    if got != list(header):
+        raise PlotError(path, f"expected the header {want}, got '{','.join(got)}'", line=1)
+    out = []
+    for n, r in enumerate(rows[1:], 2):
+        if not r or not any(c.strip() for c in r):
+            continue
+        if len(r) != len(header):
+            raise PlotError(path, f"expected {len(header)} cells ({want}), got {len(r)}", line=n)
+        out.append((n, [c.strip() for c in r]))
+    return out
+
+
+def _cell_number(path, n, name, cell):
+    try:
+        v = float(cell)
+    except ValueError:
+        v = None
+    if v is None or not math.isfinite(v):
+        raise PlotError(path, f"{name}: expected a finite number, got '{cell}'", line=n)
+    return v
+
+
+def _cell_id(path, n, cell, n_obstacles):
+    try:
+        k = int(cell)
+    except ValueError:
+        k = None
+    if k is not None and 0 <= k < n_obstacles:
+        return k
+    if n_obstacles == 0:
+        raise PlotError(path, f"id: expected no rows (scenario.resolved.yaml has no obstacles), got id '{cell}'",
+                        line=n)
+    raise PlotError(path, f"id: expected an obstacle id 0..{n_obstacles - 1} (scenario.resolved.yaml has "
+                          f"{n_obstacles} obstacle{'s' if n_obstacles > 1 else ''}), got '{cell}'", line=n)
+
+
+def _cell_step(path, n, cell, steps):
+    t = _cell_number(path, n, "t", cell)
+    k = steps.index(t)
+    if k is None:
+        raise PlotError(path, f"t: expected a t of log.csv (a control step), got '{cell}'", line=n)
+    return k
+
+
+class ObstacleTracks:
+    """Where every obstacle is at every control step: arrays x, y, radius of shape
+    (steps, obstacles) [m], from obstacles.csv (header t,id,x,y,radius; one row per step of
+    log.csv and per obstacle, ordered by t then id) or, without that file, from the scenario
+    (center + velocity * t)."""
+
+    HEADER = ("t", "id", "x", "y", "radius")
+
+    def __init__(self, x, y, radius, source):
+        self.x, self.y, self.radius, self.source = x, y, radius, source
+
+    @classmethod
+    def read(cls, path, log_t, n_obstacles):
+        steps = _StepTimes(log_t)
+        n_steps = steps.t.size
+        x = np.zeros((n_steps, n_obstacles))
+        y = np.zeros_like(x)
+        r = np.zeros_like(x)
+        i = 0
+        last = 1
+        for n, (ct, cid, cx, cy, cr) in _table(path, cls.HEADER):
+            k = _cell_step(path, n, ct, steps)
+            j = _cell_id(path, n, cid, n_obstacles)
+            want_k, want_j = divmod(i, n_obstacles)
+            if i >= n_steps * n_obstacles:
+                raise PlotError(path, f"expected the end of the file after the last step's rows "
+                                      f"(t = {steps.t[-1]:g}), got t = {ct}, id {cid}", line=n)
+            if (k, j) != (want_k, want_j):
+                raise PlotError(path, f"expected the row of t = {steps.t[want_k]:g} (log.csv line {want_k + 2}), "
+                                      f"id {want_j} (one row per step and obstacle, ordered by t then id), "
+                                      f"got t = {ct}, id {cid}", line=n)
+            x[k, j] = _cell_number(path, n, "x", cx)
+            y[k, j] = _cell_number(path, n, "y", cy)
+            r[k, j] = _cell_number(path, n, "radius", cr)
+            if r[k, j] <= 0:
+                raise PlotError(path, f"radius: expected a positive number, got '{cr}'", line=n)
+            i += 1
+            last = n
+        if i < n_steps * n_obstacles:
+            want_k, want_j = divmod(i, n_obstacles)
+            raise PlotError(path, f"expected the row of t = {steps.t[want_k]:g} (log.csv line {want_k + 2}), "
+                                  f"id {want_j} (one row per step of log.csv and per obstacle), "
+                                  f"got the end of the file", line=last + 1)
+        return cls(x, y, r, path)
+
+    @classmethod
+    def from_scenario(cls, scn, log_t):
+        t = np.asarray(log_t, float)[:, None]
+        c = np.array([o[:2] for o in scn.obstacles], float).reshape(-1, 2)
+        v = np.array(scn.velocities, float).reshape(-1, 2)
+        r = np.array([o[2] for o in scn.obstacles], float).reshape(1, -1)
+        return cls(c[:, 0] + v[:, 0] * t, c[:, 1] + v[:, 1] * t, np.repeat(r, t.shape[0], axis=0), scn.path)
+
+    @property
+    def n(self):
+        return self.x.shape[1]
+
+    def moving(self, j):
+        """Whether obstacle j's centre moves during the run."""
+        return bool(np.ptp(self.x[:, j]) > 0 or np.ptp(self.y[:, j]) > 0) if self.x.shape[0] else False
+
+    def at(self, k):
+        """[(cx, cy, radius)] of every obstacle at step k."""
+        return list(zip(self.x[k].tolist(), self.y[k].tolist(), self.radius[k].tolist()))
+
+
+class LoggedHalfplanes:
+    """halfplanes.csv: the QP's halfplanes n'p >= offset of the first predicted stage, per control
+    step (header t,id,normal_x,normal_y,offset; a step may have no rows). by_step[k] is a list of
+    (id, normal as a numpy array, offset)."""
+
+    HEADER = ("t", "id", "normal_x", "normal_y", "offset")
+
+    def __init__(self, path, log_t, n_obstacles):
+        steps = _StepTimes(log_t)
+        self.path = path
+        self.by_step = [[] for _ in range(steps.t.size)]
+        for n, (ct, cid, cnx, cny, coff) in _table(path, self.HEADER):
+            k = _cell_step(path, n, ct, steps)
+            j = _cell_id(path, n, cid, n_obstacles)
+            normal = np.array([_cell_number(path, n, "normal_x", cnx), _cell_number(path, n, "normal_y", cny)])
+            self.by_step[k].append((j, normal, _cell_number(path, n, "offset", coff)))

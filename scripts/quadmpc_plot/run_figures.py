@@ -1,5 +1,7 @@
 """Pictures of one run folder (log.csv, summary.json, scenario.resolved.yaml)."""
 import math
+import os
+import sys
 
 import numpy as np
 from matplotlib import ticker
@@ -7,7 +9,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, Polygon
 
 from . import style
-from .readers import PlotError
+from .readers import LoggedHalfplanes, ObstacleTracks, PlotError
 
 # Columns the run pictures read; a log without one of them is rejected up front.
 REQUIRED_COLUMNS = (
@@ -29,6 +31,31 @@ def default_steps(log):
     if k2 is None:
         return sorted({0, log.n // 3, (2 * log.n) // 3})
     return sorted({0, k2 // 2, k2})
+
+
+def warn(text):
+    sys.stderr.write(f"plot: warning: {text}\n")
+
+
+def obstacle_tracks(d, log, scn):
+    """The obstacles at every step: from d/obstacles.csv when it exists, else from the scenario
+    (center + velocity * t; static obstacles stay put). Warns when the scenario has moving
+    obstacles but the run folder has no obstacles.csv."""
+    path = os.path.join(d, "obstacles.csv")
+    if os.path.exists(path):
+        return ObstacleTracks.read(path, log["t"], len(scn.obstacles))
+    if scn.moving:
+        warn(f"{path}: no such file: the moving obstacles are placed from {os.path.basename(scn.path)} "
+             "(center + velocity * t)")
+    return ObstacleTracks.from_scenario(scn, log["t"])
+
+
+def logged_halfplanes(d, log, scn):
+    """d/halfplanes.csv, or None when the run folder has none (older runs, no obstacles)."""
+    path = os.path.join(d, "halfplanes.csv")
+    if not os.path.exists(path):
+        return None
+    return LoggedHalfplanes(path, log["t"], len(scn.obstacles))
 
 
 def num(summary, key):
@@ -69,10 +96,40 @@ def _clip(poly, n, offset):
     return out
 
 
-def halfplanes_facing(scn, p):
-    """Untilted tangent halfplanes n'q >= offset facing point p, one per obstacle."""
+def free_region(box, halfplanes):
+    """The part of polygon box (a list of points) where every n'q >= offset; [] if none."""
+    poly = box
+    for n, off in halfplanes:
+        poly = _clip(poly, n, off)
+        if not poly:
+            break
+    return poly
+
+
+def plot_box(log, scn, tracks, pad=0.5):
+    """(x0, x1, y0, y1) covering the flight (true and estimated), start, goal, intermediate goals
+    and every obstacle, inflated, wherever it is during the run."""
+    xs = [log["x"], log["est_x"], log["goal_x"], [scn.start[0], scn.goal[0]]]
+    ys = [log["y"], log["est_y"], log["goal_y"], [scn.start[1], scn.goal[1]]]
+    if tracks is not None and tracks.n:
+        R = tracks.radius + scn.inflation
+        xs += [(tracks.x - R).ravel(), (tracks.x + R).ravel()]
+        ys += [(tracks.y - R).ravel(), (tracks.y + R).ravel()]
+    xv = np.concatenate([np.asarray(v, float).ravel() for v in xs])
+    yv = np.concatenate([np.asarray(v, float).ravel() for v in ys])
+    xv, yv = xv[np.isfinite(xv)], yv[np.isfinite(yv)]
+    if not xv.size:
+        xv = np.zeros(1)
+    if not yv.size:
+        yv = np.zeros(1)
+    return float(xv.min()) - pad, float(xv.max()) + pad, float(yv.min()) - pad, float(yv.max()) + pad
+
+
+def halfplanes_facing(scn, p, obstacles=None):
+    """Untilted tangent halfplanes n'q >= offset facing point p, one per obstacle (the
+    scenario's at t = 0 unless obstacles, a list of (cx, cy, radius), is given)."""
     hp = []
-    for cx, cy, r in scn.obstacles:
+    for cx, cy, r in (scn.obstacles if obstacles is None else obstacles):
         c = np.array([cx, cy])
         v = p - c
         dist = float(np.hypot(*v))
@@ -83,64 +140,91 @@ def halfplanes_facing(scn, p):
     return hp
 
 
-def trajectory(log, summary, scn, outdir, fmt, steps):
+def trajectory(log, summary, scn, outdir, fmt, steps, tracks=None, logged=None):
+    """The top-down view. tracks: ObstacleTracks (None: the scenario's obstacles at t = 0);
+    logged: LoggedHalfplanes (None: the halfplanes are reconstructed, untilted)."""
     fig = style.figure("trajectory")
     ax = fig.add_subplot(111)
     x, y = log["x"], log["y"]
     ex, ey = log["est_x"], log["est_y"]
     stage = log["stage"]
+    if tracks is None:
+        tracks = ObstacleTracks.from_scenario(scn, log["t"])
 
     # Limits first (the free regions are clipped to them).
-    xs = [*x, *ex, scn.start[0], scn.goal[0]]
-    ys = [*y, *ey, scn.start[1], scn.goal[1]]
-    for cx, cy, r in scn.obstacles:
-        R = r + scn.inflation
-        xs += [cx - R, cx + R]
-        ys += [cy - R, cy + R]
-    xs = [v for v in xs if math.isfinite(v)] or [0.0]
-    ys = [v for v in ys if math.isfinite(v)] or [0.0]
-    pad = 0.5
-    x0, x1 = min(xs) - pad, max(xs) + pad
-    y0, y1 = min(ys) - pad, max(ys) + pad
+    x0, x1, y0, y1 = plot_box(log, scn, tracks)
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     ax.set_aspect("equal", adjustable="box")
 
     handles = []
-    for k, (cx, cy, r) in enumerate(scn.obstacles):
+    moving = [j for j in range(tracks.n) if tracks.moving(j)]
+    for j in range(tracks.n):
+        if j in moving:
+            continue
+        cx, cy, r = tracks.at(0)[j]
         ax.add_patch(Circle((cx, cy), r, facecolor="0.45", edgecolor="0.2", zorder=3))
         ax.add_patch(Circle((cx, cy), r + scn.inflation, fill=False, ls="--", edgecolor="0.35", lw=1, zorder=3))
-        ax.annotate(str(k), (cx, cy), color="white", ha="center", va="center", fontsize=8, zorder=4)
-    if scn.obstacles:
+        ax.annotate(str(j), (cx, cy), color="white", ha="center", va="center", fontsize=8, zorder=4)
+    for j in moving:  # the track of its centre, the obstacle at t = 0 and at the end (lighter)
+        ax.plot(tracks.x[:, j], tracks.y[:, j], color="0.25", lw=1.0, zorder=3)
+        for k, alpha, what in ((0, 0.45, f"{j}"), (-1, 0.25, f"{j}'")):
+            cx, cy, r = tracks.x[k, j], tracks.y[k, j], tracks.radius[k, j]
+            ax.add_patch(Circle((cx, cy), r, facecolor="0.45", edgecolor="0.2", alpha=alpha, zorder=3))
+            ax.add_patch(Circle((cx, cy), r + scn.inflation, fill=False, ls="--", edgecolor="0.35", lw=1,
+                                alpha=alpha + 0.2, zorder=3))
+            ax.annotate(what, (cx, cy), color="k", ha="center", va="center", fontsize=8, zorder=7)
+        if tracks.x.shape[0] > 1:
+            m = tracks.x.shape[0] // 2  # an arrow half way: the direction of travel
+            ax.annotate("", xy=(tracks.x[m, j], tracks.y[m, j]), xytext=(tracks.x[m - 1, j], tracks.y[m - 1, j]),
+                        arrowprops=dict(arrowstyle="-|>", color="0.25", lw=1.0, mutation_scale=14), zorder=4)
+    if tracks.n:
         handles.append(Patch(facecolor="0.45", edgecolor="0.2", label="obstacle (true radius)"))
         handles.append(Line2D([], [], ls="--", color="0.35",
                               label=f"inflated: + vehicle {scn.vehicle_radius:g} + margin {scn.margin:g} m"))
+    if moving:
+        handles.append(Line2D([], [], color="0.25", lw=1.0, marker=">", ms=5,
+                              label=f"moving obstacle's track: k at t = 0, k' at t = {log['t'][-1]:.1f} s"))
 
-    # Free regions (untilted halfplanes) at the chosen steps.
+    # Free regions at the chosen steps: the logged (tilted) halfplanes of that step, else the
+    # untilted ones facing the estimated position (frozen at the switch in stage 2).
     k2 = stage2_index(log)
     box = [np.array(v, float) for v in ((x0, y0), (x1, y0), (x1, y1), (x0, y1))]
     colors = ["tab:purple", "tab:cyan", "tab:olive", "tab:pink", "tab:brown", "tab:red"]
     for j, k in enumerate(steps):
         col = colors[j % len(colors)]
-        frozen = stage[k] == 2 and k2 is not None
-        kk = k2 if frozen else k
+        if logged is not None:
+            kk = k
+            frozen = stage[k] == 2
+            hp = [(n, off) for _, n, off in logged.by_step[k]]
+        else:
+            frozen = stage[k] == 2 and k2 is not None
+            kk = k2 if frozen else k
+            hp = halfplanes_facing(scn, np.array([ex[kk], ey[kk]]), tracks.at(kk))
         p = np.array([ex[kk], ey[kk]])
-        poly = box
-        for n, off in halfplanes_facing(scn, p):
-            poly = _clip(poly, n, off)
-            if not poly:
-                break
+        poly = free_region(box, hp)
         if poly:
             ax.add_patch(Polygon(np.array(poly), closed=True, facecolor=col, alpha=0.08, edgecolor="none", zorder=1))
             ax.add_patch(Polygon(np.array(poly), closed=True, fill=False, edgecolor=col, lw=1.6, zorder=2))
         ax.plot(p[0], p[1], "o", ms=7, mfc="none", mec=col, mew=1.8, zorder=6)
         ax.plot(log["goal_x"][k], log["goal_y"][k], "*", ms=12, color=col, mec="k", mew=0.5, zorder=7)
-        what = (f"stage-2 free region, frozen at step {kk} ({log['t'][kk]:.1f} s)" if frozen
-                else f"free region at step {k} ({log['t'][k]:.1f} s)")
+        for m in moving:  # where the moving obstacles are at that step
+            ax.plot(tracks.x[k, m], tracks.y[k, m], "o", ms=6, mfc="none", mec=col, mew=1.5, zorder=6)
+        if logged is not None:
+            what = (f"stage-2 free region at step {k} ({log['t'][k]:.1f} s)" if frozen
+                    else f"free region at step {k} ({log['t'][k]:.1f} s)")
+            if not hp:
+                what += ": no halfplanes"
+        else:
+            what = (f"stage-2 free region, frozen at step {kk} ({log['t'][kk]:.1f} s)" if frozen
+                    else f"free region at step {k} ({log['t'][k]:.1f} s)")
         handles.append(Line2D([], [], color=col, lw=1.6, marker="o", mfc="none", mec=col, label=what))
     if steps:
         handles.append(Line2D([], [], ls="none", marker="*", ms=10, color="0.5", mec="k", mew=0.5,
                               label="(o: estimated position, *: intermediate goal)"))
+        if moving:
+            handles.append(Line2D([], [], ls="none", marker="o", ms=6, mfc="none", mec="0.4", mew=1.5,
+                                  label="(o on a track: the moving obstacle then)"))
 
     s1 = stage == 1
     if s1.any():
@@ -158,9 +242,11 @@ def trajectory(log, summary, scn, outdir, fmt, steps):
 
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_title("Top-down view: " + run_title(scn, summary) +
-                 "\nhalfplanes reconstructed from the estimated position, untilted (the random tilt is not logged)",
-                 fontsize=10)
+    if logged is not None:
+        how = "halfplanes as the QP had them (halfplanes.csv: randomly tilted, first predicted stage)"
+    else:
+        how = "halfplanes reconstructed from the estimated position, untilted (no halfplanes.csv in the run folder)"
+    ax.set_title("Top-down view: " + run_title(scn, summary) + "\n" + how, fontsize=10)
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0, framealpha=0.9)
     fig.tight_layout()
     return style.save(fig, outdir, "trajectory", fmt)

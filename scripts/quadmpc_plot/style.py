@@ -17,7 +17,11 @@ SIZES = {
     "terminal_set": (12.0, 7.5),
     "sweep_states": (10.0, 8.0),
     "sweep_wall_time": (10.0, 6.0),
+    "animation": (9.6, 5.4),
 }
+# The animation's frames are drawn at this DPI: SIZES["animation"] times 100 = 960 x 540 pixels
+# (even numbers, as H.264's yuv420p wants).
+ANIMATION_DPI = 100
 AXIS_COLORS = {"x": "tab:blue", "y": "tab:orange", "z": "tab:green"}
 STAGE2_SHADE = dict(color="0.85", alpha=0.5, lw=0)
 
@@ -48,6 +52,10 @@ def save(fig, outdir, name, fmt):
     finally:
         plt.close(fig)
     return path
+
+
+def close(fig):
+    plt.close(fig)
 
 
 def shade_stage2(ax, t, stage, label=False):

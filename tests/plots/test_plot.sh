@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Tests of scripts/plot (issue 5): the pictures of a run folder and of a sweep folder, and the
-# one-line errors. Usage: tests/plots/test_plot.sh <path-to-quadmpc-binary>
+# one-line errors; --animate and the moving obstacles' files obstacles.csv and halfplanes.csv
+# (issue 18). Usage: tests/plots/test_plot.sh <path-to-quadmpc-binary>
 # Exit 0: all passed; 1: a check failed; 77: skipped (no matplotlib for /usr/bin/python3).
 set -uo pipefail
 
@@ -14,8 +15,8 @@ ROOT=$(cd "$HERE/../.." && pwd)
 PLOT="$ROOT/scripts/plot"
 SCEN="$ROOT/scenarios"
 
-if ! /usr/bin/python3 -c "import matplotlib, numpy" 2>/dev/null; then
-  echo "SKIP: /usr/bin/python3 cannot import matplotlib and numpy (install python3-matplotlib)"
+if ! /usr/bin/python3 -c "import matplotlib, numpy, PIL" 2>/dev/null; then
+  echo "SKIP: /usr/bin/python3 cannot import matplotlib, numpy and PIL (install python3-matplotlib)"
   exit 77
 fi
 [ -x "$BIN" ] || { echo "FAIL: $BIN is not an executable"; exit 1; }
@@ -51,10 +52,15 @@ check_png() {  # dir name
   pass
 }
 
-# run_plot OUT ERR args...: runs scripts/plot, returns its status.
+# run_plot OUT ERR args...: runs scripts/plot, returns its status. With PLOT_PATH set, scripts/plot
+# runs with that PATH (and only it: the checks around it keep theirs).
 run_plot() {
   local out=$1 err=$2; shift 2
-  "$PLOT" "$@" >"$out" 2>"$err"
+  if [ -n "${PLOT_PATH:-}" ]; then
+    PATH=$PLOT_PATH "$PLOT" "$@" >"$out" 2>"$err"
+  else
+    "$PLOT" "$@" >"$out" 2>"$err"
+  fi
 }
 
 # expect_error WHAT PATTERN args...: exit 2, exactly one stderr line "plot: ...PATTERN...", no traceback.
@@ -124,6 +130,163 @@ if run_plot "$TMP/plot.out" "$TMP/plot.err" "$TMP/sweep"; then
 else
   fail "scripts/plot on a sweep folder: exit $? ($(cat "$TMP/plot.err"))"
 fi
+
+# ---------------------------------------------------------------------------------------------
+# Moving obstacles (issue 18): obstacles.csv and halfplanes.csv next to the short run's log.csv,
+# written by make_moving_csv.py from its t column, the scenario's obstacles (two of them given a
+# velocity, also written into scenario.resolved.yaml) and its estimated positions.
+echo "== moving obstacles: --animate, obstacles.csv, halfplanes.csv"
+MOV="$TMP/moving"
+mkdir -p "$MOV"
+cp "$TMP/short/log.csv" "$TMP/short/summary.json" "$TMP/short/scenario.resolved.yaml" "$MOV/"
+/usr/bin/python3 "$HERE/make_moving_csv.py" "$MOV" --velocity 3=0,0.2 --velocity 4=-0.1,-0.1 \
+  || { echo "FAIL: make_moving_csv.py failed"; exit 1; }
+STEPS=$(( $(wc -l <"$MOV/log.csv") - 1 ))
+[ "$(wc -l <"$MOV/obstacles.csv")" -eq $(( STEPS * 6 + 1 )) ] || fail "fixture: obstacles.csv has $(wc -l <"$MOV/obstacles.csv") lines"
+
+# no_animation WHAT DIR: neither an animation nor a temporary file of one in DIR.
+no_animation() {
+  local left; left=$(cd "$2" && ls -A | grep -E '^(animation\.|\.animation\.)' | tr '\n' ' ')
+  if [ -n "$left" ]; then fail "$1: left behind in $2: $left"; else pass; fi
+}
+
+# check_gif WHAT FILE FRAMES WxH MS: a GIF of FRAMES frames of WxH pixels, MS ms each, looping.
+check_gif() {
+  local msg
+  msg=$(/usr/bin/python3 -c '
+import sys
+from PIL import Image
+path, frames, size, ms = sys.argv[1], int(sys.argv[2]), sys.argv[3], int(sys.argv[4])
+try:
+    im = Image.open(path)
+except Exception as e:
+    sys.exit(f"cannot open: {e}")
+got = f"{im.size[0]}x{im.size[1]}"
+if im.format != "GIF":
+    sys.exit(f"format {im.format}, expected GIF")
+if got != size:
+    sys.exit(f"{got} pixels, expected {size}")
+if im.n_frames != frames:
+    sys.exit(f"{im.n_frames} frames, expected {frames} (one per log.csv row)")
+duration, loop = im.info.get("duration"), im.info.get("loop")
+if duration != ms or loop != 0:
+    sys.exit(f"frame duration {duration} ms, loop {loop}; expected {ms} ms, loop 0")
+im.seek(frames - 1)
+im.convert("RGB")  # the last frame decodes
+' "$2" "$3" "$4" "$5" 2>&1) || { fail "$1: $2: $msg"; return; }
+  pass
+}
+
+# --animate: only the animation, its path on stdout, one frame per control step.
+if run_plot "$TMP/plot.out" "$TMP/plot.err" "$MOV" --animate --animate-format gif --fps 20; then
+  check_gif "--animate gif" "$MOV/animation.gif" "$STEPS" 960x540 50
+  if [ "$(cat "$TMP/plot.out")" = "$MOV/animation.gif" ]; then pass
+  else fail "--animate: stdout '$(cat "$TMP/plot.out")', expected $MOV/animation.gif"; fi
+  [ -s "$TMP/plot.err" ] && fail "--animate: unexpected stderr: $(cat "$TMP/plot.err")"
+  ls "$MOV"/*.png >/dev/null 2>&1 && fail "--animate: images were written too"
+  ls -A "$MOV" | grep -q '^\.animation\.' && fail "--animate: a temporary file is left: $(ls -A "$MOV")"
+else
+  fail "scripts/plot --animate: exit $? ($(cat "$TMP/plot.err"))"
+fi
+# The default format: mp4 with ffmpeg on PATH, else gif; --out.
+if command -v ffmpeg >/dev/null 2>&1; then DEFAULT_ANIM=mp4; else DEFAULT_ANIM=gif; fi
+echo "   (default format here: $DEFAULT_ANIM)"
+if run_plot "$TMP/plot.out" "$TMP/plot.err" "$MOV" --animate --out "$TMP/anim-out"; then
+  f="$TMP/anim-out/animation.$DEFAULT_ANIM"
+  if [ ! -s "$f" ]; then
+    fail "--animate (default format): $f missing"
+  elif [ $DEFAULT_ANIM = gif ]; then
+    check_gif "--animate (default format)" "$f" "$STEPS" 960x540 100
+  elif command -v ffprobe >/dev/null 2>&1; then
+    got=$(ffprobe -v error -select_streams v:0 -count_frames \
+      -show_entries stream=codec_name,width,height,nb_read_frames -of csv=p=0 "$f")
+    if [ "$got" = "h264,960,540,$STEPS" ]; then pass
+    else fail "--animate mp4: ffprobe says '$got', expected h264,960,540,$STEPS"; fi
+  else
+    pass
+  fi
+else
+  fail "scripts/plot --animate (default format): exit $? ($(cat "$TMP/plot.err"))"
+fi
+mkdir -p "$TMP/nopath"
+PLOT_PATH="$TMP/nopath" expect_error "--animate-format mp4 without ffmpeg" \
+  "--animate-format mp4: ffmpeg is not on PATH" "$MOV" --animate --animate-format mp4
+# A run folder without halfplanes.csv (an older quadmpc): the animation, and one warning.
+mkdir -p "$TMP/old"
+cp "$TMP/short/log.csv" "$TMP/short/summary.json" "$TMP/short/scenario.resolved.yaml" "$TMP/old/"
+if run_plot "$TMP/plot.out" "$TMP/plot.err" "$TMP/old" --animate --animate-format gif --out "$TMP/anim-old"; then
+  check_gif "--animate without halfplanes.csv" "$TMP/anim-old/animation.gif" "$STEPS" 960x540 100
+  if [ "$(wc -l <"$TMP/plot.err")" -eq 1 ] && grep -q "^plot: warning: .*halfplanes.csv: no such file" "$TMP/plot.err"; then pass
+  else fail "--animate without halfplanes.csv: stderr '$(cat "$TMP/plot.err")', expected one warning"; fi
+else
+  fail "scripts/plot --animate without halfplanes.csv: exit $? ($(cat "$TMP/plot.err"))"
+fi
+
+# The images with obstacles.csv and halfplanes.csv (the trajectory figure draws the tracks and
+# the logged halfplanes), and with obstacles.csv only. A quadmpc that does not read
+# obstacles[i].velocity yet cannot analyze the scenario (terminal_set): then the images are of a
+# scenario without the velocities (obstacles.csv still moves the two obstacles).
+if ! "$BIN" analyze "$MOV/scenario.resolved.yaml" --json >/dev/null 2>&1; then
+  echo "   (this quadmpc does not read obstacles[i].velocity: the images use a scenario without it)"
+  NOVEL=1
+else
+  NOVEL=0
+fi
+for variant in both obstacles-only; do
+  V="$TMP/moving-$variant"
+  rm -rf "$V"; mkdir -p "$V"; cp "$MOV"/*.csv "$MOV/summary.json" "$MOV/scenario.resolved.yaml" "$V/"
+  [ $NOVEL = 1 ] && sed -i 's/, velocity: \[[^]]*\]}/}/' "$V/scenario.resolved.yaml"
+  [ $variant = obstacles-only ] && rm "$V/halfplanes.csv"
+  if run_plot "$TMP/plot.out" "$TMP/plot.err" "$V" --quadmpc "$BIN"; then
+    for n in "${RUN_IMAGES[@]}"; do check_png "$V" "$n"; done
+    [ -s "$TMP/plot.err" ] && fail "images with obstacles.csv ($variant): unexpected stderr: $(cat "$TMP/plot.err")"
+  else
+    fail "scripts/plot with obstacles.csv ($variant): exit $? ($(cat "$TMP/plot.err"))"
+  fi
+done
+
+# Malformed obstacles.csv / halfplanes.csv: one located line, exit 2, no animation left behind.
+mcopy() { rm -rf "$TMP/$1"; mkdir -p "$TMP/$1"; cp "$MOV"/*.csv "$MOV/summary.json" "$MOV/scenario.resolved.yaml" "$TMP/$1/"; }
+anim_error() {  # WHAT FOLDER PATTERN
+  expect_error "$1" "$3" "$TMP/$2" --animate --animate-format gif
+  no_animation "$1" "$TMP/$2"
+}
+HP_LINES=$(wc -l <"$MOV/halfplanes.csv")
+mcopy ob-header; sed -i '1s/.*/t,id,x,y/' "$TMP/ob-header/obstacles.csv"
+anim_error "obstacles.csv header" ob-header "ob-header/obstacles.csv:1: expected the header t,id,x,y,radius, got 't,id,x,y'"
+mcopy ob-cell; sed -i '5s/^\([^,]*\),\([^,]*\),[^,]*,/\1,\2,abc,/' "$TMP/ob-cell/obstacles.csv"
+anim_error "obstacles.csv not a number" ob-cell "ob-cell/obstacles.csv:5: x: expected a finite number, got 'abc'"
+mcopy ob-id; sed -i '5s/^\([^,]*\),[^,]*,/\1,6,/' "$TMP/ob-id/obstacles.csv"
+anim_error "obstacles.csv unknown id" ob-id \
+  "ob-id/obstacles.csv:5: id: expected an obstacle id 0..5 (scenario.resolved.yaml has 6 obstacles), got '6'"
+mcopy ob-t; sed -i '9s/^[^,]*,/0.05,/' "$TMP/ob-t/obstacles.csv"
+anim_error "obstacles.csv t not in log.csv" ob-t "ob-t/obstacles.csv:9: t: expected a t of log.csv (a control step), got '0.05'"
+mcopy ob-short; sed -i '$d' "$TMP/ob-short/obstacles.csv"
+anim_error "obstacles.csv a row short" ob-short \
+  "ob-short/obstacles.csv:$(( STEPS * 6 + 1 )): expected the row of t = .*, id 5 .*got the end of the file"
+mcopy ob-order; sed -i '3d' "$TMP/ob-order/obstacles.csv"
+anim_error "obstacles.csv a row missing" ob-order "ob-order/obstacles.csv:3: expected the row of t = 0 (log.csv line 2), id 1 "
+mcopy hp-header; sed -i '1s/.*/t,id,nx,ny,offset/' "$TMP/hp-header/halfplanes.csv"
+anim_error "halfplanes.csv header" hp-header "hp-header/halfplanes.csv:1: expected the header t,id,normal_x,normal_y,offset"
+mcopy hp-cell; sed -i '4s/^\([^,]*\),\([^,]*\),[^,]*,/\1,\2,1e,/' "$TMP/hp-cell/halfplanes.csv"
+anim_error "halfplanes.csv not a number" hp-cell "hp-cell/halfplanes.csv:4: normal_x: expected a finite number, got '1e'"
+mcopy hp-id; sed -i '4s/^\([^,]*\),[^,]*,/\1,-1,/' "$TMP/hp-id/halfplanes.csv"
+anim_error "halfplanes.csv unknown id" hp-id "hp-id/halfplanes.csv:4: id: expected an obstacle id 0..5 .*got '-1'"
+mcopy hp-t; echo "99.5,0,1,0,1" >>"$TMP/hp-t/halfplanes.csv"
+anim_error "halfplanes.csv t not in log.csv" hp-t "hp-t/halfplanes.csv:$(( HP_LINES + 1 )): t: expected a t of log.csv"
+mcopy hp-cells; sed -i '2s/$/,7/' "$TMP/hp-cells/halfplanes.csv"
+anim_error "halfplanes.csv a cell too many" hp-cells "hp-cells/halfplanes.csv:2: expected 5 cells (t,id,normal_x,normal_y,offset), got 6"
+mcopy hp-empty; : >"$TMP/hp-empty/halfplanes.csv"
+anim_error "empty halfplanes.csv" hp-empty \
+  "hp-empty/halfplanes.csv:1: expected the header t,id,normal_x,normal_y,offset, got an empty file"
+mcopy an-nolog; rm "$TMP/an-nolog/log.csv"
+anim_error "--animate without log.csv" an-nolog "an-nolog/log.csv: no such file"
+# The images read halfplanes.csv too.
+expect_error "images with a malformed halfplanes.csv" "hp-id/halfplanes.csv:4: id: expected" "$TMP/hp-id" --quadmpc "$BIN"
+expect_error "--fps 0" "argument --fps: expected a positive number" "$MOV" --animate --fps 0
+expect_error "--fps without --animate" "--fps needs --animate" "$MOV" --fps 5
+expect_error "--animate with --format" "--format: for the images, not --animate" "$MOV" --animate --format svg
+expect_error "--animate on a sweep folder" "--animate draws a run folder" "$TMP/sweep" --animate
 
 # ---------------------------------------------------------------------------------------------
 echo "== errors: one line, exit 2"
