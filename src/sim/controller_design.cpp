@@ -30,10 +30,13 @@ InputWeightMatrix input_weight(const Weights& w) {
 
 std::vector<design::PositionHalfplane> halfplanes_facing(const Scenario& s, double inflation,
                                                          const Eigen::Vector2d& p) {
-  obstacles::FreeRegion region;
-  obstacles::convexify(s.obstacles, inflation, p, {}, region);
+  // The standing cylinders only: stage 2 freezes theirs, and keeps predicting the moving ones'.
   std::vector<design::PositionHalfplane> out;
-  for (const auto& h : region) out.push_back({h.normal, h.offset});
+  for (const Cylinder& c : s.obstacles) {
+    if (c.moving()) continue;
+    const obstacles::Halfplane h = obstacles::tangent_halfplane(c, inflation, p, 0.0, 0);
+    out.push_back({h.normal, h.offset});
+  }
   return out;
 }
 

@@ -58,7 +58,8 @@ template <int NX = kStates>
 StateMatrixN<NX> state_weight(const Weights& w);
 InputWeightMatrix input_weight(const Weights& w);
 
-/// Halfplanes facing point p (no tilt) as terminal-set rows.
+/// Halfplanes of the standing cylinders facing point p (no tilt) as terminal-set rows (the
+/// moving ones are not frozen in stage 2, so they are not rows of the terminal set).
 std::vector<design::PositionHalfplane> halfplanes_facing(const Scenario& s, double inflation,
                                                          const Eigen::Vector2d& p);
 
