@@ -148,7 +148,8 @@ template nlohmann::json analysis_json(const Scenario&, const sim::BasicControlle
 template std::string analysis_text(const Scenario&, const sim::BasicControllerDesign<kPaperStates>&);
 template std::string analysis_text(const Scenario&, const sim::BasicControllerDesign<kFullStates>&);
 
-std::string summary_text(const sim::Summary& s, const std::filesystem::path& out_dir, LogFiles logs) {
+std::string summary_text(const sim::Summary& s, const std::filesystem::path& out_dir,
+                         const std::vector<std::string>& files, LogFiles logs) {
   std::ostringstream o;
   o.precision(4);
   o << s.name << " (seed " << s.seed << "): ";
@@ -163,8 +164,10 @@ std::string summary_text(const sim::Summary& s, const std::filesystem::path& out
     << " ms, max " << s.solve_time_ms.max << " ms; wall time " << s.wall_time_s << " s\n";
   o << "  disturbance estimate error " << s.disturbance_estimate_error << " m/s^2, state estimate RMSE "
     << s.state_estimate_rmse << "\n";
-  if (logs == LogFiles::kFull) o << "  wrote " << (out_dir / "log.csv").string() << ", summary.json, scenario.resolved.yaml\n";
-  else o << "  wrote " << (out_dir / "summary.json").string() << ", scenario.resolved.yaml (no log.csv: --logs none)\n";
+  o << "  wrote ";
+  for (std::size_t i = 0; i < files.size(); ++i) o << (i ? ", " + files[i] : (out_dir / files[i]).string());
+  if (logs == LogFiles::kNone) o << " (no log.csv: --logs none)";
+  o << "\n";
   return o.str();
 }
 
@@ -192,16 +195,23 @@ std::optional<LogFiles> parse_log_files(const std::string& text) {
   return std::nullopt;
 }
 
-void write_run(const std::filesystem::path& dir, const Scenario& s, const sim::RunResult& r, LogFiles logs) {
+std::vector<std::string> write_run(const std::filesystem::path& dir, const Scenario& s, const sim::RunResult& r,
+                                   LogFiles logs) {
   std::filesystem::create_directories(dir);
-  io::write_file_atomic(dir / "scenario.resolved.yaml", to_yaml(s));
+  std::vector<std::string> files;
+  const auto write = [&](const std::string& name, const std::string& text) {
+    io::write_file_atomic(dir / name, text);
+    files.push_back(name);
+  };
+  write("scenario.resolved.yaml", to_yaml(s));
   if (logs == LogFiles::kFull) {
-    io::write_file_atomic(dir / "log.csv", sim::log_csv(r));
-    if (!s.obstacles.empty()) io::write_file_atomic(dir / "halfplanes.csv", sim::halfplanes_csv(r));
+    write("log.csv", sim::log_csv(r));
+    if (!s.obstacles.empty()) write("halfplanes.csv", sim::halfplanes_csv(r));
     if (std::any_of(s.obstacles.begin(), s.obstacles.end(), [](const Cylinder& c) { return c.moving(); }))
-      io::write_file_atomic(dir / "obstacles.csv", sim::obstacles_csv(s, r));
+      write("obstacles.csv", sim::obstacles_csv(s, r));
   }
-  io::write_file_atomic(dir / "summary.json", sim::summary_json(r.summary).dump(2) + "\n");
+  write("summary.json", sim::summary_json(r.summary).dump(2) + "\n");
+  return files;
 }
 
 }  // namespace quadmpc::app

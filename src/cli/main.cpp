@@ -76,8 +76,8 @@ int run_run(const CommonOptions& o, const std::string& out, bool quiet, const st
     const std::filesystem::path dir = out.empty() ? quadmpc::app::fresh_output_dir(loaded.scenario.name) : std::filesystem::path(out);
     quadmpc::app::prepare_output_dir(dir);  // before the flight, so a bad --out costs nothing
     const auto result = quadmpc::sim::run_closed_loop(loaded.scenario, design);
-    quadmpc::app::write_run(dir, loaded.scenario, result, logs);
-    if (!quiet) std::cout << quadmpc::app::summary_text(result.summary, dir, logs);
+    const std::vector<std::string> files = quadmpc::app::write_run(dir, loaded.scenario, result, logs);
+    if (!quiet) std::cout << quadmpc::app::summary_text(result.summary, dir, files, logs);
   });
   return kExitOk;
 }

@@ -45,11 +45,14 @@ enum class LogFiles { kFull, kNone };
 /// "full" or "none" (anything else: nullopt).
 std::optional<LogFiles> parse_log_files(const std::string& text);
 
+/// The summary's lines and the files written (`files`: names in dir, as write_run returns them).
 std::string summary_text(const sim::Summary& s, const std::filesystem::path& out_dir,
-                         LogFiles logs = LogFiles::kFull);
+                         const std::vector<std::string>& files, LogFiles logs = LogFiles::kFull);
 
-/// Writes the run's files (logs) into dir (created if needed), each atomically.
-void write_run(const std::filesystem::path& dir, const Scenario& s, const sim::RunResult& r,
-               LogFiles logs = LogFiles::kFull);
+/// Writes the run's files into dir (created if needed), each atomically, in this order:
+/// scenario.resolved.yaml; with `full` log.csv, halfplanes.csv (with obstacles) and obstacles.csv
+/// (when one moves); summary.json last. Returns the names written, in that order.
+std::vector<std::string> write_run(const std::filesystem::path& dir, const Scenario& s, const sim::RunResult& r,
+                                   LogFiles logs = LogFiles::kFull);
 
 }  // namespace quadmpc::app
