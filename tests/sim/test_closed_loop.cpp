@@ -91,6 +91,24 @@ TEST(ClosedLoop, GoalCloseBehindAnObstacle) {
   EXPECT_LT(r.summary.final_position_error, 0.05);
 }
 
+TEST(ClosedLoop, MovingCylindersAreDodgedByBothControllers) {
+  // A cylinder crossing the path and one coming head-on at 0.4 m/s: the halfplanes predicted
+  // stage by stage keep the vehicle out of their way; then it reaches the goal.
+  for (const char* name : {"moving_crossing", "moving_head_on"}) {
+    for (const std::vector<std::string>& controller :
+         {std::vector<std::string>{}, std::vector<std::string>{"controller.type=nmpc", "controller.model=full"}}) {
+      const auto r = sim::run_scenario(load_scenario_file(scenario_path(name), controller));
+      const std::string which = std::string(name) + (controller.empty() ? " (mpc)" : " (nmpc)");
+      EXPECT_TRUE(r.summary.reached_goal) << which;
+      EXPECT_EQ(r.summary.collisions, 0) << which;
+      EXPECT_GT(r.summary.min_clearance, 0.1) << which;
+      EXPECT_EQ(r.summary.solver_failures, 0) << which;
+      // The cylinders did come near: the clearance is not that of an empty sky.
+      EXPECT_LT(r.summary.min_clearance, 1.0) << which;
+    }
+  }
+}
+
 TEST(ClosedLoop, SameScenarioAndSeedGiveTheSameLog) {
   const Scenario s = load_scenario_file(scenario_path("paper_wind_noise"), {"duration=4"});
   const auto d = sim::design_controller(s);
