@@ -69,7 +69,7 @@ void ObstaclePlanner::build_stages(const Eigen::Vector2d& p_hat_W, double t, int
   const double inflation = settings_.inflation;
   for (int k = 1; k <= n; ++k) {
     obstacles::FreeRegion& region = stages_[static_cast<std::size_t>(k - 1)];
-    const double t_k = t + k * settings_.dt;
+    const double t_k = settings_.predict_motion ? t + k * settings_.dt : t;
     if (plan_.stage2) {
       region = frozen_standing_;
       for (std::size_t i = 0; i < obstacles_.size(); ++i)

@@ -145,6 +145,7 @@ planner::PlannerSettings planner_settings(const Scenario& s, const BasicControll
   p.dt = s.controller.dt;
   p.stage1_horizon = s.controller.stage1_horizon;
   p.stage2_horizon = s.controller.stage2_horizon;
+  p.predict_motion = s.controller.predict_obstacles;
   p.terminal_level = s.controller.stage2_terminal_level;
   p.max_tilt = s.controller.max_tilt;
   p.P = d.dare.P;

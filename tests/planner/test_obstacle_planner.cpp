@@ -157,6 +157,23 @@ TEST(ObstaclePlanner, MovingObstaclesGetEachStageTheirPredictedCentre) {
             obstacles::project(*plan.regions.at(ps.stage1_horizon), t.s.goal_position.head<2>()).point);
 }
 
+TEST(ObstaclePlanner, WithoutPredictionEveryStageSeesTheCurrentCentres) {
+  const PaperForest t = moving_forest(1, Eigen::Vector2d(0.3, -0.2));
+  planner::PlannerSettings ps = t.settings();
+  ps.predict_motion = false;  // controller.predict_obstacles: false
+  planner::ObstaclePlanner planner(t.s.obstacles, t.s.goal_position, ps, Random(3));
+  const Eigen::Vector2d p(0.5, 0.2);
+  const double t0 = 2.3;
+  const planner::Plan& plan = planner.plan(p, t0);
+  const Cylinder now = t.s.obstacles[1].at(t0);
+  for (int k = 1; k <= ps.stage1_horizon; ++k) {
+    const obstacles::Halfplane& h = (*plan.regions.at(k))[1];
+    EXPECT_EQ(h.normal, (*plan.regions.at(1))[1].normal);
+    EXPECT_EQ(h.offset, (*plan.regions.at(1))[1].offset);
+    EXPECT_NEAR(h.offset - h.normal.dot(Eigen::Vector2d(now.cx, now.cy)), now.radius + t.d.inflation, 1e-12);
+  }
+}
+
 TEST(ObstaclePlanner, EachStageHalfplaneExcludesThatStageInflatedObstacle) {
   // Property over random configurations: points of the inflated disk of cylinder i at stage k's
   // time violate (or touch) stage k's halfplane i, and the plan's position satisfies it whenever

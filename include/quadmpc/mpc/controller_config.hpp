@@ -113,6 +113,9 @@ struct ControllerConfig {
   double random_tilt = 0.05;         ///< max |angle| of the seeded halfplane tilt [rad]
   double soft_penalty = 1000.0;      ///< exact L1 penalty on halfplane violation [1/m]
   double stage2_switch_margin = 0.05;  ///< goal must be inside the region by this much [m]
+  /// Moving cylinders: each stage's halfplane at the cylinder's predicted centre (true), or every
+  /// stage at its current centre (false: the standing rule refreshed each step, a baseline).
+  bool predict_obstacles = true;
   int max_iterations = 100;          ///< solver iteration limit per step
   /// Divide the hover thrust by cos(phi_hat) cos(theta_hat) so a tilted vehicle still carries its
   /// weight as the linear model assumes (off in the paper; see docs/model.md, "Tilt compensation").
@@ -161,6 +164,10 @@ struct ControllerConfig {
     a.number("stage2_switch_margin", c.stage2_switch_margin,
              {.unit = "m", .check = Check::non_negative(),
               .doc = "the goal must be this far inside the free region to switch to stage 2"});
+    a.choice("predict_obstacles", c.predict_obstacles,
+             {.doc = "moving cylinders: build each predicted stage's halfplane at the cylinder's centre of that "
+                     "stage's time (`true`), or every stage's at its current centre (`false`: no prediction, a "
+                     "baseline)"});
     a.integer("max_iterations", c.max_iterations,
               {.check = Check::range(1, 10000), .doc = "solver iteration limit per control step"});
     a.choice("tilt_compensation", c.tilt_compensation,

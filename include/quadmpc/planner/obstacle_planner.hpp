@@ -37,6 +37,7 @@ struct PlannerSettings {
   double dt = 0.1;                    ///< control period [s] (moving obstacles' predicted stages)
   int stage1_horizon = 10;            ///< N1 [steps]
   int stage2_horizon = 30;            ///< N2 [steps]
+  bool predict_motion = true;         ///< false: every stage sees the cylinders at time t
   Eigen::MatrixXd P;  ///< DARE terminal weight (nx x nx, either model)
   Eigen::MatrixXd K;  ///< LQR gain of the terminal set (4 x nx)
   InputVector u_lb = InputVector::Zero(), u_ub = InputVector::Zero();  ///< input bounds [N]
