@@ -288,6 +288,25 @@ expect_error "--fps without --animate" "--fps needs --animate" "$MOV" --fps 5
 expect_error "--animate with --format" "--format: for the images, not --animate" "$MOV" --animate --format svg
 expect_error "--animate on a sweep folder" "--animate draws a run folder" "$TMP/sweep" --animate
 
+# A real moving run of the binary: its own obstacles.csv and halfplanes.csv, animated and drawn.
+REAL="$TMP/real-moving"
+if "$BIN" run "$SCEN/moving_crossing.yaml" --set duration=3 --out "$REAL" >"$TMP/real.txt" 2>&1; then
+  for f in obstacles.csv halfplanes.csv; do [ -s "$REAL/$f" ] || fail "quadmpc run moving_crossing wrote no $f"; done
+  REAL_STEPS=$(( $(wc -l <"$REAL/log.csv") - 1 ))
+  if run_plot "$TMP/plot.out" "$TMP/plot.err" "$REAL" --animate --animate-format gif; then
+    check_gif "--animate of a real moving run" "$REAL/animation.gif" "$REAL_STEPS" 960x540 100
+  else
+    fail "scripts/plot --animate on a real moving run: exit $? ($(cat "$TMP/plot.err"))"
+  fi
+  if run_plot "$TMP/plot.out" "$TMP/plot.err" "$REAL" --quadmpc "$BIN"; then
+    [ -s "$REAL/trajectory.png" ] && pass || fail "real moving run: no trajectory.png"
+  else
+    fail "scripts/plot on a real moving run: exit $? ($(cat "$TMP/plot.err"))"
+  fi
+else
+  fail "quadmpc run moving_crossing: $(cat "$TMP/real.txt")"
+fi
+
 # ---------------------------------------------------------------------------------------------
 echo "== errors: one line, exit 2"
 R="$TMP/run"
