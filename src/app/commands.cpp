@@ -1,6 +1,5 @@
 #include "quadmpc/app/commands.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -207,8 +206,7 @@ std::vector<std::string> write_run(const std::filesystem::path& dir, const Scena
   if (logs == LogFiles::kFull) {
     write("log.csv", sim::log_csv(r));
     if (!s.obstacles.empty()) write("halfplanes.csv", sim::halfplanes_csv(r));
-    if (std::any_of(s.obstacles.begin(), s.obstacles.end(), [](const Cylinder& c) { return c.moving(); }))
-      write("obstacles.csv", sim::obstacles_csv(s, r));
+    if (obstacles::any_moving(s.obstacles)) write("obstacles.csv", sim::obstacles_csv(s, r));
   }
   write("summary.json", sim::summary_json(r.summary).dump(2) + "\n");
   return files;

@@ -315,8 +315,7 @@ int run_bench(const BenchCliOptions& o) {
 int run_profile(const CommonOptions& o, const quadmpc::app::ProfileOptions& options, bool json) {
   const auto loaded = quadmpc::app::load(o.scenario, o.sets);
   if (options.standing_twin) {
-    const auto& obstacles = loaded.scenario.obstacles;
-    if (std::none_of(obstacles.begin(), obstacles.end(), [](const quadmpc::Cylinder& c) { return c.moving(); }))
+    if (!quadmpc::obstacles::any_moving(loaded.scenario.obstacles))
       throw quadmpc::InputError("--standing-twin", 0, 0, "",
                                 "no obstacle of " + loaded.scenario.name +
                                     " moves (expected a scenario with obstacles[i].velocity or forest.speed)");

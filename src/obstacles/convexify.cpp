@@ -53,15 +53,6 @@ void draw_tilts(Random& rng, double max_tilt, int count, std::vector<double>& ou
   for (double& t : out) t = rng.uniform(-max_tilt, max_tilt);
 }
 
-double clearance(std::span<const Cylinder> obstacles, double inflation, const Eigen::Vector2d& p_W) {
-  double best = std::numeric_limits<double>::infinity();
-  for (const Cylinder& cyl : obstacles) {
-    const double d = (p_W - Eigen::Vector2d(cyl.cx, cyl.cy)).norm() - (cyl.radius + inflation);
-    best = std::min(best, d);
-  }
-  return best;
-}
-
 double clearance(std::span<const Cylinder> obstacles, double inflation, const Eigen::Vector2d& p_W, double t) {
   double best = std::numeric_limits<double>::infinity();
   for (const Cylinder& cyl : obstacles) {

@@ -14,7 +14,7 @@ ObstaclePlanner::ObstaclePlanner(std::span<const Cylinder> obstacles, const Vect
   frozen_.reserve(obstacles.size());
   plan_.regions = obstacles::HorizonRegions(&region_);  // static obstacles: one region for all stages
   plan_.first_stage = &region_;
-  moving_ = std::any_of(obstacles.begin(), obstacles.end(), [](const Cylinder& c) { return c.moving(); });
+  moving_ = obstacles::any_moving(obstacles);
   if (moving_)
     stages_.resize(static_cast<std::size_t>(std::max({settings.stage1_horizon, settings.stage2_horizon, 1})));
 }

@@ -34,11 +34,9 @@ Halfplane tangent_halfplane(const Cylinder& cylinder, double inflation, const Ei
 /// rng (deterministic for a seed). Reuses out's capacity (no allocation once it is large enough).
 void draw_tilts(Random& rng, double max_tilt, int count, std::vector<double>& out);
 
-/// True clearance [m]: min over cylinders of |p_W - c| - (radius + inflation), the distance to
-/// the nearest inflated surface (negative inside one = collision). +infinity with no obstacles.
-double clearance(std::span<const Cylinder> obstacles, double inflation, const Eigen::Vector2d& p_W);
-
-/// The same at time t [s], every cylinder at its centre of that instant (Cylinder::at).
-double clearance(std::span<const Cylinder> obstacles, double inflation, const Eigen::Vector2d& p_W, double t);
+/// True clearance [m] at time t [s]: min over cylinders of |p_W - c(t)| - (radius + inflation),
+/// c(t) the centre of that instant (Cylinder::at), the distance to the nearest inflated surface
+/// (negative inside one = collision). +infinity with no obstacles.
+double clearance(std::span<const Cylinder> obstacles, double inflation, const Eigen::Vector2d& p_W, double t = 0.0);
 
 }  // namespace quadmpc::obstacles

@@ -1,7 +1,9 @@
 #pragma once
 // One obstacle of a scenario (the obstacles list) and the inflation every component applies to
 // it, defined once.
+#include <algorithm>
 #include <cstddef>
+#include <span>
 
 #include "quadmpc/common/fields.hpp"
 
@@ -33,6 +35,11 @@ namespace obstacles {
 /// Obstacles a scenario may hold: one halfplane row per obstacle in every stage of the OCP, whose
 /// capacity (ocp::kMaxGeneral) and the free region's (kMaxHalfplanes) are this number.
 inline constexpr std::size_t kMaxObstacles = 40;
+
+/// Whether any of the cylinders moves.
+inline bool any_moving(std::span<const Cylinder> cylinders) {
+  return std::any_of(cylinders.begin(), cylinders.end(), [](const Cylinder& c) { return c.moving(); });
+}
 
 /// What is added to each cylinder's radius for planning and clearance [m]: the vehicle's
 /// radius plus the safety margin (controller.obstacle_margin).
