@@ -437,9 +437,13 @@ TEST(RiccatiWarmStart, AStartThatDoesNotFitIsDroppedForTheColdStart) {
   s.controller.stage1_horizon = s.controller.stage2_horizon = 100;
   s.duration = 8.0;
   const auto qps = sim::record_qps(s, sim::design_controller<kPaperStates>(s), 1000);
-  RiccatiOptions keep;
+  // The interior point method's own warm start is under test: the active-set shortcut (which
+  // solves most of these QPs without it) is off.
+  RiccatiOptions ipm;
+  ipm.active_set_shortcut = false;
+  RiccatiOptions keep = ipm;
   keep.warm_restart_mu = 0.0;
-  auto solver = make_riccati_solver(SolverSettings{});
+  auto solver = make_riccati_solver(SolverSettings{}, ipm);
   auto keeping = make_riccati_solver(SolverSettings{}, keep);
   // Equal plans: to the bit for a kept start; a dropped one replays the cold path after its own
   // residual pass, which leaves the cold solve's rounding (measured within 4e-14 in u).
@@ -478,7 +482,9 @@ TEST(RiccatiWarmStart, NoisyStageTwoNeedsFewIterations) {
   // terminal slack was floored at the shifted plan's x_N (outside the set), 3 now.
   const Scenario s = load_scenario_file(std::string(QUADMPC_SOURCE_DIR) + "/scenarios/noisy_climb.yaml", {});
   const auto qps = sim::record_qps(s, sim::design_controller<kPaperStates>(s), 1000);
-  auto solver = make_riccati_solver(SolverSettings{});
+  RiccatiOptions ipm;  // the interior point method's warm start (no active-set shortcut)
+  ipm.active_set_shortcut = false;
+  auto solver = make_riccati_solver(SolverSettings{}, ipm);
   std::vector<double> its;
   ocp::OcpSolution sol;
   for (const auto& rec : qps) {
@@ -493,6 +499,154 @@ TEST(RiccatiWarmStart, NoisyStageTwoNeedsFewIterations) {
   EXPECT_LE(median, 4.0);
   std::printf("  noisy climb: %zu warm stage-2 QPs, median %.0f iterations, max %.0f\n", its.size(), median,
               its.back());
+}
+
+// ----------------------------------------------------------------------------------------
+// The active-set shortcut (src/solvers/riccati/shortcut.cpp): the QP solved as the LQ problem
+// it is when only the terminal ellipsoid can be active, checked against the interior point
+// method alone on the same QPs.
+
+RiccatiOptions ipm_only() {
+  RiccatiOptions o;
+  o.active_set_shortcut = false;
+  return o;
+}
+
+/// Largest |u_a - u_b| over the plan.
+double plan_gap(const ocp::OcpSolution& a, const ocp::OcpSolution& b) {
+  double d = 0.0;
+  for (std::size_t k = 0; k < a.u.size(); ++k) d = std::max(d, (a.u[k] - b.u[k]).lpNorm<Eigen::Infinity>());
+  return d;
+}
+
+bool by_shortcut(const SolveResult& r) { return r.ok() && r.iterations == 0 && r.detail == "active set"; }
+
+TEST(RiccatiShortcut, EqualsTheInteriorPointAnswerOnTheLoopsQps) {
+  // Every QP of three shipped scenarios (noisy stage 2 with the terminal set active at nearly
+  // every step, the paper forest, the noisy climb), solved in the loop's order and warm start by
+  // the default solver and by the interior point method alone: where the shortcut answers, the
+  // plan and the terminal multiplier are the IPM's within its tolerance (the objective at most its), the KKT
+  // check passes, and with mu > 0 x_N lies on the ellipsoid.
+  for (const char* name : {"random_forest", "paper", "noisy_climb"}) {
+    const Scenario s = load_scenario_file(std::string(QUADMPC_SOURCE_DIR) + "/scenarios/" + name + ".yaml", {});
+    const auto qps = sim::record_qps(s, sim::design_controller<kPaperStates>(s), 100000);
+    auto fast = make_riccati_solver(SolverSettings{});
+    auto slow = make_riccati_solver(SolverSettings{}, ipm_only());
+    int shortcuts = 0, on_boundary = 0;
+    double worst_gap = 0.0;
+    ocp::OcpSolution a, b;
+    for (const auto& rec : qps) {
+      const ocp::OcpSolution* ws = rec.warm_start ? &*rec.warm_start : nullptr;
+      const SolveResult ra = fast->solve(rec.qp, ws, a);
+      const SolveResult rb = slow->solve(rec.qp, ws, b);
+      ASSERT_TRUE(ra.ok() && rb.ok()) << name << " step " << rec.step << ": " << ra.detail << " / " << rb.detail;
+      if (!by_shortcut(ra)) continue;
+      ++shortcuts;
+      expect_kkt(rec.qp, a, ra);
+      const double gap = plan_gap(a, b);
+      worst_gap = std::max(worst_gap, gap);
+      EXPECT_LE(gap, 1e-6) << name << " step " << rec.step;
+      // Where x_N ends just inside the set, the IPM's multiplier is its barrier's (up to 3e-4
+      // here) and the exact one 0; where the set is active both are 5 to 30.
+      EXPECT_NEAR(a.mu_terminal, b.mu_terminal, 1e-3 * (1.0 + b.mu_terminal)) << name << " step " << rec.step;
+      // The IPM's answer keeps its soft rows' slacks in the interior (s ~ mu / lam_s, each
+      // penalised by w): its objective is above the exact one by that much (3.6e-5 in the
+      // random forest's stage 1), and below it only by what its primal tolerance allows.
+      const double obj_scale = 1.0 + std::abs(rb.objective);
+      EXPECT_LE(ra.objective, rb.objective + 1e-9 * obj_scale) << name << " step " << rec.step;
+      EXPECT_GE(ra.objective, rb.objective - 1e-5 * obj_scale) << name << " step " << rec.step;
+      if (rec.qp.terminal.active && a.mu_terminal > 0.0) {
+        ++on_boundary;
+        const StateVector e = a.x.back() - rec.qp.terminal.center;
+        EXPECT_NEAR(e.dot(rec.qp.terminal.P * e), rec.qp.terminal.level, 1e-9 * rec.qp.terminal.level);
+      }
+    }
+    // Most of these QPs have no active inequality but the terminal one.
+    EXPECT_GE(shortcuts, static_cast<int>(qps.size()) / 2) << name;
+    if (std::string(name) != "paper") EXPECT_GE(on_boundary, 10) << name;
+    std::printf("  %s: %d of %zu QPs by the shortcut (%d with the terminal set active), largest plan gap "
+                "to the IPM %.1e N\n", name, shortcuts, qps.size(), on_boundary, worst_gap);
+  }
+}
+
+TEST(RiccatiShortcut, DeclinesWhenAnotherInequalityIsActiveAndTheIpmAnswersAsAlone) {
+  // Obstacle 0 sits beside the straight line: its halfplanes are active. The shortcut's LQ
+  // optimum violates them, so the interior point method solves the QP, to the bit as it does
+  // with the shortcut off (the attempt runs in a workspace of its own).
+  for (const bool soft : {false, true}) {
+    riccati_test::HoverOptions o;
+    o.soft = soft;
+    const ocp::OcpQp qp = riccati_test::hover_problem(o);
+    auto fast = make_riccati_solver(tight_settings());
+    auto slow = make_riccati_solver(tight_settings(), ipm_only());
+    ocp::OcpSolution a, b;
+    const SolveResult ra = fast->solve(qp, nullptr, a);
+    const SolveResult rb = slow->solve(qp, nullptr, b);
+    ASSERT_TRUE(ra.ok() && rb.ok());
+    EXPECT_GT(ra.iterations, 0);
+    EXPECT_EQ(ra.iterations, rb.iterations);
+    EXPECT_EQ(plan_gap(a, b), 0.0);
+    double mu_g = 0.0;
+    for (const auto& m : a.mu_g) mu_g = std::max(mu_g, m.size() ? m.maxCoeff() : 0.0);
+    EXPECT_GT(mu_g, 1e-3) << "a halfplane is active";
+  }
+}
+
+TEST(RiccatiShortcut, FollowsChangedDataAndTheTerminalMultiplier) {
+  // One solver over a sequence of QPs: the terminal set inactive, then active (a far target),
+  // then the weights, the ellipsoid's P and the horizon changed. Each answer by the shortcut
+  // must equal a fresh interior point solve of that QP (a stale factorisation would not).
+  riccati_test::HoverOptions o;
+  o.halfplanes = 0;
+  o.input_bounds = false;
+  o.tilt_bounds = false;
+  auto fast = make_riccati_solver(tight_settings());
+  int answered = 0, with_mu = 0;
+  const auto check = [&](const ocp::OcpQp& qp, const char* what) {
+    auto slow = make_riccati_solver(tight_settings(), ipm_only());
+    ocp::OcpSolution a, b;
+    const SolveResult ra = fast->solve(qp, nullptr, a);
+    const SolveResult rb = slow->solve(qp, nullptr, b);
+    ASSERT_TRUE(ra.ok() && rb.ok()) << what;
+    EXPECT_TRUE(by_shortcut(ra)) << what << ": " << ra.iterations << " iterations";
+    answered += by_shortcut(ra);
+    with_mu += a.mu_terminal > 1e-6;
+    expect_kkt(qp, a, ra);
+    EXPECT_LE(plan_gap(a, b), 1e-6) << what;
+    EXPECT_NEAR(a.mu_terminal, b.mu_terminal, 1e-5 * (1.0 + b.mu_terminal)) << what;
+  };
+  ocp::OcpQp qp = riccati_test::hover_problem(o);
+  qp.terminal.level = 1e6;  // inactive
+  check(qp, "terminal set inactive");
+  qp.terminal.level = 0.01;  // the target is out of reach of the unconstrained plan: active
+  check(qp, "terminal set active");
+  for (auto& st : qp.stages) st.R *= 3.0;
+  check(qp, "weights changed");
+  qp.terminal.P *= 2.0;
+  check(qp, "P changed");
+  o.horizon = 20;
+  ocp::OcpQp shorter = riccati_test::hover_problem(o);
+  check(shorter, "horizon changed");
+  EXPECT_EQ(answered, 5);
+  EXPECT_GE(with_mu, 3);
+}
+
+TEST(RiccatiShortcut, DeclinesATerminalSetTheLqProblemCannotReach) {
+  // x0 5 m from the target at N = 1: x_N cannot reach the small ellipsoid, the scalar
+  // equation has no root (the four inputs move x_N in four of ten directions), so the IPM
+  // answers: infeasible.
+  riccati_test::HoverOptions o;
+  o.horizon = 1;
+  o.halfplanes = 0;
+  o.input_bounds = false;
+  o.tilt_bounds = false;
+  ocp::OcpQp qp = riccati_test::hover_problem(o);
+  qp.x0(state_index::kX) = 5.0;  // [m] from a target 1e-3 m away, in one 0.05 s step
+  auto fast = make_riccati_solver(tight_settings());
+  ocp::OcpSolution a;
+  const SolveResult ra = fast->solve(qp, nullptr, a);
+  EXPECT_FALSE(by_shortcut(ra));
+  EXPECT_NE(ra.status, SolveStatus::kSolved);
 }
 
 }  // namespace

@@ -51,6 +51,13 @@ struct RiccatiOptions {
   /// noisy climb, every warm start that fit had a mean of warm_mu (1e-5) and every one above 1e-4
   /// needed 11 to 18 iterations (cold: 5 to 7).
   double warm_restart_mu = 10.0;
+  /// Before the interior point iterations, try the QP as the LQ problem it is when no
+  /// inequality is active but the terminal ellipsoid (two Riccati vector passes on a cached
+  /// factorisation and a scalar equation for the terminal multiplier), kept only when every
+  /// inequality holds and the convergence test passes (iterations 0, detail "active set";
+  /// src/solvers/riccati/shortcut.cpp). Tried when the previous answer had no other active
+  /// inequality.
+  bool active_set_shortcut = true;
   /// Multipliers beyond divergence_threshold * (1 + gradient scale) with the primal residual
   /// still unconverged are read as infeasibility (diverging dual = Farkas certificate).
   double divergence_threshold = 1e8;

@@ -33,23 +33,37 @@ SolveResult RiccatiIpm::solve(const OcpQp& qp, const OcpSolution* warm_start,
     pending_best = false;
   };
   // known: the KKT residuals of `solution` when they have just been computed.
+  // by_shortcut: the answer of the active-set shortcut (no multiplier but the terminal one).
   const auto finish = [&](SolveStatus status, const char* detail,
-                          const ocp::KktResiduals* known = nullptr) {
+                          const ocp::KktResiduals* known = nullptr, bool by_shortcut = false) {
     flush_best();
     result.status = status;
     result.detail = detail;
     result.residuals = known != nullptr ? *known : ocp::kkt_residuals(qp, solution);
     result.objective = ocp::objective(qp, solution);
+    // The next QP tries the shortcut when this answer's active set is the shortcut's.
+    shortcut_hint_ = by_shortcut || (status == SolveStatus::kSolved &&
+                                     only_terminal_active(solution, 1e-6 * std::max(1.0, scale_dual_)));
     result.solve_time_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start)
             .count();
     return result;
   };
 
+  // The active-set shortcut (shortcut.cpp) is tried when the last answer had no active
+  // inequality but the terminal one; it runs in a workspace of its own.
+  const bool try_shortcut = options_.active_set_shortcut && shortcut_hint_;
+  if (try_shortcut && !shortcut_) {
+    RiccatiOptions inner = options_;
+    inner.active_set_shortcut = false;
+    shortcut_ = std::make_unique<RiccatiIpm>(settings_, inner);
+  }
   // Stages whose Q, R (A, B, E) are bitwise the cached ones were validated with them: validate
-  // skips their finiteness and symmetry checks and load_data their analysis.
-  compare_cached(qp);
-  const std::string problem = ocp::validate(qp, checked_);
+  // skips their finiteness and symmetry checks and load_data their analysis. The cache is the
+  // shortcut's when it is tried (this workspace is loaded only by the solves that iterate).
+  RiccatiIpm& cache = try_shortcut ? *shortcut_ : *this;
+  cache.compare_cached(qp);
+  const std::string problem = ocp::validate(qp, cache.checked_);
   if (!problem.empty()) {
     result.error = SolveError::kInvalidProblem;
     result.detail = problem;
@@ -61,7 +75,13 @@ SolveResult RiccatiIpm::solve(const OcpQp& qp, const OcpSolution* warm_start,
             .count();
     return result;
   }
-
+  if (try_shortcut) {
+    if (shortcut_->solve_lq_shortcut(qp, solution)) {
+      result.iterations = 0;
+      return finish(SolveStatus::kSolved, "active set", nullptr, true);  // short: no heap string
+    }
+    compare_cached(qp);  // this workspace's own flags, for load_data
+  }
   load_data(qp);
   if (!equality_rank_ok_) {
     // No factorisation with a rank-deficient E (its null-space basis is incomplete): the

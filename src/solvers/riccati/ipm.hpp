@@ -4,6 +4,7 @@
 // (cache.cpp), the iterate (iterate.cpp), the residuals (residuals.cpp), the factorisation
 // (factorization.cpp), the Newton step (newton.cpp) and the interior point loop (ipm.cpp).
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "solvers/riccati/stage.hpp"
@@ -19,6 +20,11 @@ class RiccatiIpm {
   /// One solve (see riccati_solver.hpp); the workspace is kept for the next call.
   SolveResult solve(const OcpQp& qp, const OcpSolution* warm_start,
                     OcpSolution& solution);
+
+  /// The active-set shortcut (shortcut.cpp), run by the instance that owns this one on a QP
+  /// that passed validate with this instance's compare_cached flags: true when the QP is solved with every inequality inactive but the
+  /// terminal ellipsoid, verified by the IPM's convergence test; `solution` is then the answer.
+  bool solve_lq_shortcut(const OcpQp& qp, OcpSolution& solution);
 
   /// The inequalities after a step, without taking it (preview_step).
   struct StepPreview {
@@ -42,6 +48,8 @@ class RiccatiIpm {
                                    double& comp_sum, double& lam_sum);
 
   bool warm_start_matches(const OcpQp& qp, const OcpSolution& ws) const;
+  /// No multiplier above threshold but the terminal one (the shortcut's guess of the next QP).
+  static bool only_terminal_active(const OcpSolution& sol, double threshold);
   /// checked_[k]: ocp::kChecked* flags of the parts of stage k that are bitwise the cached
   /// ones (Q_seen, R_seen; A_seen, B_seen, E_seen), which passed validate in an earlier solve.
   void compare_cached(const OcpQp& qp);
@@ -84,6 +92,17 @@ class RiccatiIpm {
   std::vector<std::uint8_t> checked_;  // of compare_cached, one per stage
   TerminalWork terminal_;
   double max_step_ = 0.0;  // of the last recover_inequalities: the step to the boundary
+
+  // The active-set shortcut: the instance whose workspace keeps the LQ factorisation (made on
+  // first use), and whether the last answer had no active inequality but the terminal one.
+  std::unique_ptr<RiccatiIpm> shortcut_;
+  bool shortcut_hint_ = true;
+  // In the shortcut's instance: the LQ factorisation in stages_ is valid for lq_N_ and, with a
+  // terminal set, the tables of P = L L' and L'G L = V diag(l) V' (shortcut.cpp).
+  bool lq_valid_ = false, lq_terminal_ = false;
+  int lq_N_ = 0;
+  StateMatrix lq_P_ = StateMatrix::Zero(), lq_L_ = StateMatrix::Zero(), lq_V_ = StateMatrix::Zero();
+  StateVector lq_l_ = StateVector::Zero();
 };
 
 }  // namespace quadmpc::solvers::QUADMPC_RICCATI_NS

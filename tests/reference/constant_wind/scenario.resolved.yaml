@@ -65,8 +65,13 @@ controller:
   random_tilt: 0.05
   soft_penalty: 1000
   stage2_switch_margin: 0.05
+  predict_obstacles: true
   max_iterations: 100
   tilt_compensation: false
+  nmpc:
+    solver: rti
+    substeps: 2
+    iterations: 1
   fault_injection:
     fraction: 0
     mode: mixed
@@ -94,3 +99,4 @@ forest:
   altitude: 1
   endpoint_clearance: 1
   wind: [0, 0]
+  speed: [0, 0]

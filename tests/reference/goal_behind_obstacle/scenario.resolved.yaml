@@ -14,17 +14,37 @@ start:
 goal:
   position: [8.4, 0, 1]
   tolerance: 0.05
+  yaw: 0
 obstacles:
   - {center: [7, 0.2], radius: 0.5}
   - {center: [4, -1.8], radius: 0.5}
 wind:
+  model: constant
   acceleration: [0, 0, 0]
+  gusts:
+    amplitude: 1
+    duration: 2
+    interval: 5
+  dryden:
+    intensity: [0.5, 0.5, 0.25]
+    length_scale: [23, 23, 3]
+    airspeed: 2
+    drag_coefficient: 0.53
 noise:
   position_std: 0
   other_std: 0
 plant:
   substeps: 10
+  vehicle:
+    mass: 0.468
+    arm_length: 0.225
+    inertia: [0.004856, 0.004856, 0.008801]
+    yaw_moment_coefficient: 0.0383
+  rotor_time_constant: 0
+  rotor_force_std: 0
 controller:
+  type: mpc
+  model: paper
   dt: 0.1
   discretization: zoh
   solver: riccati
@@ -39,20 +59,34 @@ controller:
     velocity: 1
     angle: 1
     angular_rate: 1
+    yaw: 1000
+    yaw_rate: 1
     input: 0.02
   max_tilt: 0.5
   obstacle_margin: 0.1
   random_tilt: 0.05
   soft_penalty: 1000
   stage2_switch_margin: 0.05
+  predict_obstacles: true
   max_iterations: 100
   tilt_compensation: false
+  nmpc:
+    solver: rti
+    substeps: 2
+    iterations: 1
   fault_injection:
     fraction: 0
     mode: mixed
 observer:
+  type: luenberger
   eigenvalues: [-0.1, -0.1, -0.1, -0.03, -0.03, -0.03, 0.3, 0.3, 0.6, 0.6, -0.05, -0.05, -0.05]
   design: place
+  kalman:
+    gain: steady_state
+    initial_wind_std: 1
+    position_std: 0.001
+    state_std: 0.001
+    wind_rate: 0.05
 forest:
   enabled: false
   count: [6, 12]
@@ -67,3 +101,4 @@ forest:
   altitude: 1
   endpoint_clearance: 1
   wind: [0, 0]
+  speed: [0, 0]

@@ -14,6 +14,7 @@ start:
 goal:
   position: [10, 0, 1]
   tolerance: 0.05
+  yaw: 0
 obstacles:
   - {center: [2.5, 0.4], radius: 0.5}
   - {center: [3.6, -2.8], radius: 0.4}
@@ -28,13 +29,26 @@ wind:
     amplitude: 1
     duration: 2
     interval: 5
+  dryden:
+    intensity: [0.5, 0.5, 0.25]
+    length_scale: [23, 23, 3]
+    airspeed: 2
+    drag_coefficient: 0.53
 noise:
   position_std: 0.05
   other_std: 0.001
 plant:
   substeps: 10
+  vehicle:
+    mass: 0.468
+    arm_length: 0.225
+    inertia: [0.004856, 0.004856, 0.008801]
+    yaw_moment_coefficient: 0.0383
+  rotor_time_constant: 0
+  rotor_force_std: 0
 controller:
   type: mpc
+  model: paper
   dt: 0.1
   discretization: zoh
   solver: riccati
@@ -49,14 +63,21 @@ controller:
     velocity: 1
     angle: 1
     angular_rate: 1
+    yaw: 1000
+    yaw_rate: 1
     input: 0.02
   max_tilt: 0.5
   obstacle_margin: 0.1
   random_tilt: 0.05
   soft_penalty: 1000
   stage2_switch_margin: 0.05
+  predict_obstacles: true
   max_iterations: 100
   tilt_compensation: true
+  nmpc:
+    solver: rti
+    substeps: 2
+    iterations: 1
   fault_injection:
     fraction: 0
     mode: mixed
@@ -84,3 +105,4 @@ forest:
   altitude: 1
   endpoint_clearance: 1
   wind: [0, 0]
+  speed: [0, 0]

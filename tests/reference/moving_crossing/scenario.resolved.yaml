@@ -67,6 +67,7 @@ controller:
   random_tilt: 0.05
   soft_penalty: 1000
   stage2_switch_margin: 0.05
+  predict_obstacles: true
   max_iterations: 100
   tilt_compensation: false
   nmpc:

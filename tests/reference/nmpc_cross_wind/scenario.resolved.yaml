@@ -65,9 +65,11 @@ controller:
   random_tilt: 0.05
   soft_penalty: 1000
   stage2_switch_margin: 0.05
+  predict_obstacles: true
   max_iterations: 100
   tilt_compensation: false
   nmpc:
+    solver: rti
     substeps: 2
     iterations: 1
   fault_injection:
@@ -97,3 +99,4 @@ forest:
   altitude: 1
   endpoint_clearance: 1
   wind: [0, 0]
+  speed: [0, 0]
