@@ -76,9 +76,10 @@ SolveResult RiccatiIpm::solve(const OcpQp& qp, const OcpSolution* warm_start,
     return result;
   }
   if (try_shortcut) {
-    if (shortcut_->solve_lq_shortcut(qp, solution)) {
+    ocp::KktResiduals kkt;
+    if (shortcut_->solve_lq_shortcut(qp, solution, kkt)) {
       result.iterations = 0;
-      return finish(SolveStatus::kSolved, "active set", nullptr, true);  // short: no heap string
+      return finish(SolveStatus::kSolved, "active set", &kkt, true);  // short: no heap string
     }
     compare_cached(qp);  // this workspace's own flags, for load_data
   }

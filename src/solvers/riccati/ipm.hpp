@@ -22,9 +22,11 @@ class RiccatiIpm {
                     OcpSolution& solution);
 
   /// The active-set shortcut (shortcut.cpp), run by the instance that owns this one on a QP
-  /// that passed validate with this instance's compare_cached flags: true when the QP is solved with every inequality inactive but the
-  /// terminal ellipsoid, verified by the IPM's convergence test; `solution` is then the answer.
-  bool solve_lq_shortcut(const OcpQp& qp, OcpSolution& solution);
+  /// that passed validate with this instance's compare_cached flags: true when the QP is
+  /// solved with every inequality inactive but the terminal ellipsoid, verified by the IPM's
+  /// convergence test; `solution` is then the answer and kkt its backend-independent KKT
+  /// residuals (on false, `solution` may hold a rejected candidate).
+  bool solve_lq_shortcut(const OcpQp& qp, OcpSolution& solution, ocp::KktResiduals& kkt);
 
   /// The inequalities after a step, without taking it (preview_step).
   struct StepPreview {

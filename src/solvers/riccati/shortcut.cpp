@@ -89,7 +89,8 @@ bool RiccatiIpm::only_terminal_active(const OcpSolution& sol, double threshold) 
   return true;
 }
 
-bool RiccatiIpm::solve_lq_shortcut(const OcpQp& qp, OcpSolution& solution) {
+bool RiccatiIpm::solve_lq_shortcut(const OcpQp& qp, OcpSolution& solution,
+                                   ocp::KktResiduals& kkt) {
   // checked_: compare_cached(qp) ran before validate (RiccatiIpm::solve).
   // The factorisation (and the terminal tables) fit this QP when its A, B, Q, R, E and Q_N are
   // bitwise the last ones (compare_cached) and so are the horizon and the ellipsoid's P.
@@ -214,16 +215,29 @@ bool RiccatiIpm::solve_lq_shortcut(const OcpQp& qp, OcpSolution& solution) {
     terminal_.t = std::max(qp.terminal.level - e.dot(qp.terminal.P.lazyProduct(e)), 0.0);
   }
 
-  // The IPM's convergence test on this iterate.
-  const Norms n = compute_residuals(qp);
-  scale_iter_ = std::max(scale_dual_, n.multiplier_max);
-  const double tol = settings_.tolerance, scale_comp = std::max(scale_dual_, n.lam_mean);
-  if (!(n.stationarity <= tol * scale_iter_ && n.primal <= tol * scale_primal_ &&
-        n.complementarity <= tol * scale_comp)) {
-    return false;
-  }
+  // The convergence test of the IPM's affine-step exit: the backend-independent KKT check of
+  // the written solution (which the result reports), with the tolerances scaled by this
+  // iterate's multipliers (the soft rows' lam_s = w and mu enter the mean).
+  const Stage& st0 = qp.stages[0];
+  StageWork& S0 = stages_[0];
+  S0.grad_x = st0.Q.lazyProduct(qp.x0) + st0.q;  // write_solution's lam0: stage 0's multipliers are 0
   write_solution(qp, solution);
-  return true;
+  kkt = ocp::kkt_residuals(qp, solution);
+  double multiplier_max = mu, lam_sum = mu;
+  for (int k = 0; k <= N_; ++k) {
+    const StageWork& S = stages_[k];
+    if (S.lam_s.size() > 0) {
+      lam_sum += S.lam_s.sum();
+      multiplier_max = std::max(multiplier_max, S.lam_s.maxCoeff());
+    }
+    if (k < N_) multiplier_max = std::max({multiplier_max, inf_norm(S.pi), inf_norm(S.nu)});
+  }
+  const double tol = settings_.tolerance;
+  const double scale_iter = std::max(scale_dual_, multiplier_max);
+  const double scale_comp =
+      std::max(scale_dual_, num_inequalities_ > 0 ? lam_sum / num_inequalities_ : 0.0);
+  return kkt.dual <= tol * scale_iter && kkt.stationarity <= tol * scale_iter &&
+         kkt.primal <= tol * scale_primal_ && kkt.complementarity <= tol * scale_comp;
 }
 
 }  // namespace quadmpc::solvers::QUADMPC_RICCATI_NS
