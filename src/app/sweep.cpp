@@ -140,10 +140,22 @@ struct FlightCancelled {};
 FlightEnd fly_here(const PlannedRun& r, const fs::path& tmp, LogFiles logs, sim::DesignCache& designs,
                    const std::atomic<int>& cancel) {
   try {
+    // The planned scenario (the loader's round trip of resolved_yaml); the YAML is parsed here
+    // only without one, or for the key positions of a design that fails.
     KeyLocations where;
-    const Scenario s = load_scenario_string(r.resolved_yaml, "scenario.resolved.yaml", {}, &where);
+    Scenario parsed;
+    if (!r.scenario) parsed = load_scenario_string(r.resolved_yaml, "scenario.resolved.yaml", {}, &where);
+    const Scenario& s = r.scenario ? *r.scenario : parsed;
     sim::visit_model(s.controller.model, [&](auto nx) {
-      const auto design = designs.design<nx()>(s, where);
+      const auto design = [&] {
+        if (!r.scenario) return designs.design<nx()>(s, where);
+        try {
+          return designs.design<nx()>(s, where);
+        } catch (const InputError&) {
+          load_scenario_string(r.resolved_yaml, "scenario.resolved.yaml", {}, &where);
+          return designs.design<nx()>(s, where);  // throws again, now with the positions
+        }
+      }();
       const auto result = sim::run_closed_loop(s, design, [&](const sim::LogRow&, const auto&) {
         if (cancel.load(std::memory_order_relaxed) != 0) throw FlightCancelled{};
       });
@@ -331,6 +343,7 @@ SweepPlan plan_sweep(const SweepRequest& request) {
       run.resolved_yaml = to_yaml(s);
       run.seed = s.seed;
       run.runs_in_threads = solvers::runs_in_threads(s.controller.solver);
+      if (run.runs_in_threads) run.scenario = std::make_shared<const Scenario>(s);
       run.id = hex64(fnv1a64(run.resolved_yaml));
     } catch (const InputError& e) {
       run.invalid_reason = e.what();

@@ -18,6 +18,7 @@
 
 #include "batch/batch_test_util.hpp"
 #include "quadmpc/app/sweep.hpp"
+#include "quadmpc/scenario/loader.hpp"
 #include "quadmpc/common/error.hpp"
 
 using namespace batch_test;
@@ -83,6 +84,11 @@ TEST(SweepPlan, ProductOrderFirstAxisSlowestSeedsInnermost) {
     EXPECT_EQ(plan.runs[i].seed, 3u + i % 2) << i;
     EXPECT_EQ(plan.runs[i].id.size(), 16u);
     EXPECT_EQ(plan.runs[i].id, quadmpc::app::hex64(quadmpc::app::fnv1a64(plan.runs[i].resolved_yaml)));
+    // A thread worker flies the planned scenario: the one the resolved YAML loads back to.
+    ASSERT_TRUE(plan.runs[i].runs_in_threads && plan.runs[i].scenario) << i;
+    EXPECT_TRUE(*plan.runs[i].scenario ==
+                quadmpc::load_scenario_string(plan.runs[i].resolved_yaml, "scenario.resolved.yaml", {}))
+        << i;
   }
   // The same request plans the same ids, at any number of planning threads; shards partition
   // the indices.

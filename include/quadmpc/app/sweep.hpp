@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -72,6 +73,10 @@ struct PlannedRun {
   std::uint64_t seed = 0;
   std::vector<std::string> overrides;    ///< the --set list that makes this run
   std::string resolved_yaml;             ///< to_yaml of the run's scenario; empty if invalid
+  /// The scenario itself, for a run that flies in a worker thread (null otherwise): equal to
+  /// load_scenario_string(resolved_yaml) (the loader's round trip), so the thread flies it
+  /// without parsing the YAML again.
+  std::shared_ptr<const Scenario> scenario;
   std::string invalid_reason;            ///< the loader's error when the scenario is invalid
   std::string id;                        ///< hex64(fnv1a64(resolved_yaml)), or of the overrides
   bool runs_in_threads = false;          ///< its backend may fly in a worker thread
