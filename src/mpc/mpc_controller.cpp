@@ -22,6 +22,7 @@ BasicMpcController<NX>::BasicMpcController(const MpcModel& model, std::unique_pt
   const int n = std::max(model.stage1_horizon, model.stage2_horizon);
   qp_.resize(n);
   qp_.resize(model.stage1_horizon);
+  solver_->reserve(n);
 }
 
 template <int NX>

@@ -18,6 +18,7 @@ class RiccatiSolver final : public BasicQpSolver<QUADMPC_RICCATI_NS::kNx> {
                     QUADMPC_RICCATI_NS::OcpSolution& solution) override {
     return ipm_.solve(qp, warm_start, solution);
   }
+  void reserve(int horizon) override { ipm_.reserve(horizon); }
 
  private:
   QUADMPC_RICCATI_NS::RiccatiIpm ipm_;

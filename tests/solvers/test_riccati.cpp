@@ -563,7 +563,9 @@ TEST(RiccatiShortcut, EqualsTheInteriorPointAnswerOnTheLoopsQps) {
     }
     // Most of these QPs have no active inequality but the terminal one.
     EXPECT_GE(shortcuts, static_cast<int>(qps.size()) / 2) << name;
-    if (std::string(name) != "paper") EXPECT_GE(on_boundary, 10) << name;
+    if (std::string(name) != "paper") {
+      EXPECT_GE(on_boundary, 10) << name;
+    }
     std::printf("  %s: %d of %zu QPs by the shortcut (%d with the terminal set active), largest plan gap "
                 "to the IPM %.1e N\n", name, shortcuts, qps.size(), on_boundary, worst_gap);
   }

@@ -56,6 +56,9 @@ class BasicQpSolver {
   /// resized and filled (primal and dual) whatever the status.
   virtual SolveResult solve(const ocp::BasicOcpQp<NX>& qp, const ocp::BasicOcpSolution<NX>* warm_start,
                             ocp::BasicOcpSolution<NX>& solution) = 0;
+  /// Sizes (and touches) the workspace for QPs of up to `horizon` stages before the first
+  /// solve, so that solve does not pay for it (a backend without one ignores it).
+  virtual void reserve(int horizon) { (void)horizon; }
 };
 using QpSolver = BasicQpSolver<kStates>;
 

@@ -93,6 +93,27 @@ void RiccatiIpm::compare_cached(const OcpQp& qp) {
   }
 }
 
+void RiccatiIpm::reserve(int N) {
+  if (N < 1) return;
+  if (static_cast<int>(stages_.size()) < N + 1) {
+    // Copies of one zeroed stage: every page of the workspace is touched here, not in a solve.
+    StageWork zero;
+    std::memset(static_cast<void*>(&zero), 0, sizeof(zero));
+    stages_.resize(static_cast<std::size_t>(N + 1), zero);
+  }
+  checked_.reserve(static_cast<std::size_t>(N + 1));
+  if (options_.active_set_shortcut) shortcut().reserve(N);
+}
+
+RiccatiIpm& RiccatiIpm::shortcut() {
+  if (!shortcut_) {
+    RiccatiOptions inner = options_;
+    inner.active_set_shortcut = false;
+    shortcut_ = std::make_unique<RiccatiIpm>(settings_, inner);
+  }
+  return *shortcut_;
+}
+
 void RiccatiIpm::load_data(const OcpQp& qp) {
   N_ = qp.horizon;
   if (static_cast<int>(stages_.size()) < N_ + 1) stages_.resize(N_ + 1);

@@ -53,15 +53,10 @@ SolveResult RiccatiIpm::solve(const OcpQp& qp, const OcpSolution* warm_start,
   // The active-set shortcut (shortcut.cpp) is tried when the last answer had no active
   // inequality but the terminal one; it runs in a workspace of its own.
   const bool try_shortcut = options_.active_set_shortcut && shortcut_hint_;
-  if (try_shortcut && !shortcut_) {
-    RiccatiOptions inner = options_;
-    inner.active_set_shortcut = false;
-    shortcut_ = std::make_unique<RiccatiIpm>(settings_, inner);
-  }
   // Stages whose Q, R (A, B, E) are bitwise the cached ones were validated with them: validate
   // skips their finiteness and symmetry checks and load_data their analysis. The cache is the
   // shortcut's when it is tried (this workspace is loaded only by the solves that iterate).
-  RiccatiIpm& cache = try_shortcut ? *shortcut_ : *this;
+  RiccatiIpm& cache = try_shortcut ? shortcut() : *this;
   cache.compare_cached(qp);
   const std::string problem = ocp::validate(qp, cache.checked_);
   if (!problem.empty()) {

@@ -21,6 +21,9 @@ class RiccatiIpm {
   SolveResult solve(const OcpQp& qp, const OcpSolution* warm_start,
                     OcpSolution& solution);
 
+  /// Workspace for horizons up to N, every page written (and the shortcut's, when it is on).
+  void reserve(int N);
+
   /// The active-set shortcut (shortcut.cpp), run by the instance that owns this one on a QP
   /// that passed validate with this instance's compare_cached flags: true when the QP is
   /// solved with every inequality inactive but the terminal ellipsoid, verified by the IPM's
@@ -94,6 +97,8 @@ class RiccatiIpm {
   std::vector<std::uint8_t> checked_;  // of compare_cached, one per stage
   TerminalWork terminal_;
   double max_step_ = 0.0;  // of the last recover_inequalities: the step to the boundary
+
+  RiccatiIpm& shortcut();  // the shortcut's instance, made on first use
 
   // The active-set shortcut: the instance whose workspace keeps the LQ factorisation (made on
   // first use), and whether the last answer had no active inequality but the terminal one.
