@@ -195,11 +195,11 @@ std::optional<LogFiles> parse_log_files(const std::string& text) {
 }
 
 std::vector<std::string> write_run(const std::filesystem::path& dir, const Scenario& s, const sim::RunResult& r,
-                                   LogFiles logs) {
+                                   LogFiles logs, io::Flush flush) {
   std::filesystem::create_directories(dir);
   std::vector<std::string> files;
   const auto write = [&](const std::string& name, const std::string& text) {
-    io::write_file_atomic(dir / name, text);
+    io::write_file_atomic(dir / name, text, flush);
     files.push_back(name);
   };
   write("scenario.resolved.yaml", to_yaml(s));

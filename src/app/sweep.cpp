@@ -134,6 +134,18 @@ struct FlightEnd {
 
 struct FlightCancelled {};
 
+/// A run folder whose summary.json and scenario.resolved.yaml hold something. A folder is
+/// renamed into place only when complete, so only a power loss (files written without a flush,
+/// see write_run) can leave one that is not.
+bool finished_folder(const fs::path& dir) {
+  std::error_code ec;
+  for (const char* name : {"summary.json", "scenario.resolved.yaml"}) {
+    const auto size = fs::file_size(dir / name, ec);
+    if (ec || size == 0) return false;
+  }
+  return true;
+}
+
 /// What the child `quadmpc run scenario.resolved.yaml --out tmp --quiet [--logs none]` does, in
 /// this thread: load, design (the shared part from `designs`), fly, write. Cancelled at the next
 /// step once `cancel` holds a signal number (then nothing is kept: the caller removes tmp).
@@ -159,7 +171,7 @@ FlightEnd fly_here(const PlannedRun& r, const fs::path& tmp, LogFiles logs, sim:
       const auto result = sim::run_closed_loop(s, design, [&](const sim::LogRow&, const auto&) {
         if (cancel.load(std::memory_order_relaxed) != 0) throw FlightCancelled{};
       });
-      write_run(tmp, s, result, logs);
+      write_run(tmp, s, result, logs, io::Flush::kNone);  // flushed once, when the sweep ends
     });
     return {};
   } catch (const FlightCancelled&) {
@@ -497,7 +509,10 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepOptions& options,
   progress.total = static_cast<int>(mine.size());
   for (std::size_t i = 0; i < mine.size(); ++i) {
     const PlannedRun& r = *mine[i];
-    if (fs::is_directory(final_dir(r))) { resumed[i] = true; ++progress.done; continue; }
+    if (fs::is_directory(final_dir(r))) {
+      if (finished_folder(final_dir(r))) { resumed[i] = true; ++progress.done; continue; }
+      fs::remove_all(final_dir(r));  // renamed, but its files lost (a power loss before the flush)
+    }
     if (fs::exists(error_file(r))) {
       if (!options.retry_failed) { resumed[i] = true; ++progress.done; ++progress.failed; continue; }
       fs::remove(error_file(r));
@@ -719,6 +734,9 @@ SweepResult run_sweep(const SweepPlan& plan, const SweepOptions& options,
   }
   stop_workers();
   result.designs_computed = designs.computed();
+  // The thread workers' files were written without a flush each: one for all of them (a
+  // folder left empty by a power loss before it is redone on resume, see below).
+  if (result.in_threads > 0) io::flush_filesystem(runs_dir);
 
   // The table, from what is on disk: the same whether this invocation ran the runs or found them.
   for (std::size_t i = 0; i < mine.size(); ++i) {

@@ -12,7 +12,7 @@
 
 namespace quadmpc::io {
 
-void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
+void write_file_atomic(const std::filesystem::path& path, std::string_view content, Flush flush) {
   const std::filesystem::path tmp =
       path.parent_path() / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()));
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -27,7 +27,7 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+  if ((flush == Flush::kFsync && ::fsync(fd) != 0) || ::close(fd) != 0) {
     std::filesystem::remove(tmp);
     throw std::runtime_error("cannot flush " + tmp.string());
   }
@@ -37,6 +37,13 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
     std::filesystem::remove(tmp);
     throw std::runtime_error("cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message());
   }
+}
+
+bool flush_filesystem(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool ok = ::syncfs(fd) == 0;
+  return ::close(fd) == 0 && ok;
 }
 
 std::string read_file(const std::filesystem::path& path) {

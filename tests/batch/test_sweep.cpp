@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <fstream>
 #include <map>
 #include <optional>
 #include <random>
@@ -255,6 +256,28 @@ TEST(Sweep, KilledAtARandomMomentAndResumedGivesTheSameTable) {
   // Every finished run's log equals the uninterrupted sweep's.
   for (const auto& id : finished_runs(whole))
     EXPECT_EQ(cli("compare " + (cut / "runs" / id).string() + " " + (whole / "runs" / id).string()).status, 0) << id;
+}
+
+TEST(Sweep, AFolderEmptiedByAPowerLossIsFlownAgainOnResume) {
+  // Thread workers write without a flush per file (one syncfs when the sweep ends): a power loss
+  // before it can leave a renamed folder whose files are empty. On resume such a folder is not
+  // taken as finished: it is removed and flown again, and the table equals the first one.
+  const fs::path dir = fresh_dir("power_loss");
+  const Result a = cli("sweep " + kSweep + " --jobs 2 --logs none --out " + dir.string());
+  ASSERT_EQ(a.status, 0) << a.err;
+  const std::string table = without_wall_clock(dir / "sweep.csv");
+  const auto t = rows(dir / "sweep.csv");
+  ASSERT_EQ(t.size(), 5u);
+  for (const char* name : {"summary.json", "scenario.resolved.yaml"}) {
+    const fs::path run = dir / "runs" / t[2][0];
+    { std::ofstream truncate(run / name, std::ios::trunc); }
+    ASSERT_EQ(fs::file_size(run / name), 0u);
+    const Result b = cli("sweep " + kSweep + " --jobs 2 --logs none --out " + dir.string());
+    ASSERT_EQ(b.status, 0) << b.err;
+    EXPECT_NE(b.out.find("1 run now, 3 found from before"), std::string::npos) << name << ": " << b.out;
+    EXPECT_GT(fs::file_size(run / name), 0u) << name;
+    EXPECT_EQ(without_wall_clock(dir / "sweep.csv"), table) << name;
+  }
 }
 
 TEST(Sweep, ShardsMergedEqualTheUnshardedSweep) {

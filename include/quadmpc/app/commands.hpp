@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "quadmpc/io/files.hpp"
 #include "quadmpc/scenario/loader.hpp"
 #include "quadmpc/scenario/scenario.hpp"
 #include "quadmpc/sim/closed_loop.hpp"
@@ -51,8 +52,9 @@ std::string summary_text(const sim::Summary& s, const std::filesystem::path& out
 
 /// Writes the run's files into dir (created if needed), each atomically, in this order:
 /// scenario.resolved.yaml; with `full` log.csv, halfplanes.csv (with obstacles) and obstacles.csv
-/// (when one moves); summary.json last. Returns the names written, in that order.
+/// (when one moves); summary.json last. Returns the names written, in that order. flush: each
+/// file's (a sweep's thread workers write without and flush the filesystem once at the end).
 std::vector<std::string> write_run(const std::filesystem::path& dir, const Scenario& s, const sim::RunResult& r,
-                                   LogFiles logs = LogFiles::kFull);
+                                   LogFiles logs = LogFiles::kFull, io::Flush flush = io::Flush::kFsync);
 
 }  // namespace quadmpc::app
