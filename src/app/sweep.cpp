@@ -160,10 +160,10 @@ FlightEnd fly_here(const PlannedRun& r, const fs::path& tmp, LogFiles logs, sim:
     const Scenario& s = r.scenario ? *r.scenario : parsed;
     sim::visit_model(s.controller.model, [&](auto nx) {
       const auto design = [&] {
-        if (!r.scenario) return designs.design<nx()>(s, where);
         try {
           return designs.design<nx()>(s, where);
         } catch (const InputError&) {
+          if (!r.scenario) throw;  // parsed here: the positions are in `where` already
           load_scenario_string(r.resolved_yaml, "scenario.resolved.yaml", {}, &where);
           return designs.design<nx()>(s, where);  // throws again, now with the positions
         }

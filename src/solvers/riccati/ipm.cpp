@@ -20,6 +20,18 @@
 
 namespace quadmpc::solvers::QUADMPC_RICCATI_NS {
 
+bool RiccatiIpm::within_tolerance(double stationarity, double primal, double complementarity,
+                                  double scale_comp) const {
+  const double tol = settings_.tolerance;
+  return stationarity <= tol * scale_iter_ && primal <= tol * scale_primal_ &&
+         complementarity <= tol * scale_comp;
+}
+
+bool RiccatiIpm::kkt_within_tolerance(const ocp::KktResiduals& kkt, double scale_comp) const {
+  return kkt.dual <= settings_.tolerance * scale_iter_ &&
+         within_tolerance(kkt.stationarity, kkt.primal, kkt.complementarity, scale_comp);
+}
+
 SolveResult RiccatiIpm::solve(const OcpQp& qp, const OcpSolution* warm_start,
                               OcpSolution& solution) {
   const auto t_start = std::chrono::steady_clock::now();
@@ -42,8 +54,10 @@ SolveResult RiccatiIpm::solve(const OcpQp& qp, const OcpSolution* warm_start,
     result.residuals = known != nullptr ? *known : ocp::kkt_residuals(qp, solution);
     result.objective = ocp::objective(qp, solution);
     // The next QP tries the shortcut when this answer's active set is the shortcut's.
-    shortcut_hint_ = by_shortcut || (status == SolveStatus::kSolved &&
-                                     only_terminal_active(solution, 1e-6 * std::max(1.0, scale_dual_)));
+    if (options_.active_set_shortcut) {
+      shortcut_hint_ = by_shortcut || (status == SolveStatus::kSolved &&
+                                       only_terminal_active(solution, 1e-6 * std::max(1.0, scale_dual_)));
+    }
     result.solve_time_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start)
             .count();
@@ -104,13 +118,6 @@ SolveResult RiccatiIpm::solve(const OcpQp& qp, const OcpSolution* warm_start,
   }
 
   const double tol = settings_.tolerance;
-  // The convergence test, on the solver's own residuals and on the KKT check of a written
-  // solution alike (scale_iter_ and scale_comp from the multipliers of the iterate tested).
-  const auto within_tolerance = [&](double stationarity, double primal, double complementarity,
-                                    double scale_comp) {
-    return stationarity <= tol * scale_iter_ && primal <= tol * scale_primal_ &&
-           complementarity <= tol * scale_comp;
-  };
   const double divergence = options_.divergence_threshold * (1.0 + scale_dual_);
   int stalled = 0, best_iteration = -1;
   double best_merit = std::numeric_limits<double>::infinity();
@@ -202,8 +209,7 @@ SolveResult RiccatiIpm::solve(const OcpQp& qp, const OcpSolution* warm_start,
         const ocp::KktResiduals kkt = ocp::kkt_residuals(qp, solution);
         scale_iter_ = std::max({scale_dual_, pi_nu_max, after.lam_max});
         const double scale_comp_new = std::max(scale_dual_, after.lam_mean);
-        if (kkt.dual <= tol * scale_iter_ &&
-            within_tolerance(kkt.stationarity, kkt.primal, kkt.complementarity, scale_comp_new)) {
+        if (kkt_within_tolerance(kkt, scale_comp_new)) {
           result.iterations = it + 1;
           return finish(SolveStatus::kSolved, "converged", &kkt);
         }

@@ -52,6 +52,13 @@ class RiccatiIpm {
                                    Eigen::Matrix<double, n, 1>& grad, Norms& norms,
                                    double& comp_sum, double& lam_sum);
 
+  /// The convergence test, on the solver's own residuals or on the KKT check of a written
+  /// solution (scale_iter_ and scale_comp from the multipliers of the iterate tested).
+  bool within_tolerance(double stationarity, double primal, double complementarity,
+                        double scale_comp) const;
+  /// The same on the backend-independent KKT check, its dual residual included (the affine-step
+  /// exit and the active-set shortcut).
+  bool kkt_within_tolerance(const ocp::KktResiduals& kkt, double scale_comp) const;
   bool warm_start_matches(const OcpQp& qp, const OcpSolution& ws) const;
   /// No multiplier above threshold but the terminal one (the shortcut's guess of the next QP).
   static bool only_terminal_active(const OcpSolution& sol, double threshold);

@@ -164,23 +164,19 @@ bool RiccatiIpm::solve_lq_shortcut(const OcpQp& qp, OcpSolution& solution,
   stages_[0].rhs_dyn.noalias() += qp.stages[0].A.lazyProduct(qp.x0);
   riccati_solve(qp, false);
   double mu = 0.0;
-  if (qp.terminal.active) {
-    const StateVector e_a = stages_[N_].x + stages_[N_].dx - qp.terminal.center;
-    if (e_a.dot(qp.terminal.P.lazyProduct(e_a)) > qp.terminal.level) {
-      const StateVector Le = lq_L_.transpose().lazyProduct(e_a);
-      const StateVector z = lq_V_.transpose().lazyProduct(Le);
-      mu = secular_root(z, lq_l_, qp.terminal.level);
-      if (!std::isfinite(mu)) return false;
-      const StateVector w = (z.array() / (1.0 + 2.0 * mu * lq_l_.array())).matrix();
-      const StateVector y = lq_V_.lazyProduct(w);
-      const StateVector e = lq_L_.transpose().triangularView<Eigen::Upper>().solve(y);
-      stages_[N_].rhs_x.noalias() += (2.0 * mu) * qp.terminal.P.lazyProduct(e);
-      riccati_solve(qp, true);
-    } else {
-      compute_nu(qp);
-    }
+  const StateVector e_a = stages_[N_].x + stages_[N_].dx - qp.terminal.center;
+  if (qp.terminal.active && e_a.dot(qp.terminal.P.lazyProduct(e_a)) > qp.terminal.level) {
+    const StateVector Le = lq_L_.transpose().lazyProduct(e_a);
+    const StateVector z = lq_V_.transpose().lazyProduct(Le);
+    mu = secular_root(z, lq_l_, qp.terminal.level);
+    if (!std::isfinite(mu)) return false;
+    const StateVector w = (z.array() / (1.0 + 2.0 * mu * lq_l_.array())).matrix();
+    const StateVector y = lq_V_.lazyProduct(w);
+    const StateVector e = lq_L_.transpose().triangularView<Eigen::Upper>().solve(y);
+    stages_[N_].rhs_x.noalias() += (2.0 * mu) * qp.terminal.P.lazyProduct(e);
+    riccati_solve(qp, true);  // the whole trajectory with mu, nu included
   } else {
-    compute_nu(qp);
+    compute_nu(qp);  // x_N inside the set (or none): the LQ optimum is the answer
   }
 
   // The iterate: the LQ optimum, every inequality but the terminal one inactive (it must hold).
@@ -232,12 +228,9 @@ bool RiccatiIpm::solve_lq_shortcut(const OcpQp& qp, OcpSolution& solution,
     }
     if (k < N_) multiplier_max = std::max({multiplier_max, inf_norm(S.pi), inf_norm(S.nu)});
   }
-  const double tol = settings_.tolerance;
-  const double scale_iter = std::max(scale_dual_, multiplier_max);
-  const double scale_comp =
-      std::max(scale_dual_, num_inequalities_ > 0 ? lam_sum / num_inequalities_ : 0.0);
-  return kkt.dual <= tol * scale_iter && kkt.stationarity <= tol * scale_iter &&
-         kkt.primal <= tol * scale_primal_ && kkt.complementarity <= tol * scale_comp;
+  scale_iter_ = std::max(scale_dual_, multiplier_max);
+  return kkt_within_tolerance(
+      kkt, std::max(scale_dual_, num_inequalities_ > 0 ? lam_sum / num_inequalities_ : 0.0));
 }
 
 }  // namespace quadmpc::solvers::QUADMPC_RICCATI_NS
