@@ -29,7 +29,7 @@ shift $((OPTIND - 1))
 out=${1:-runs/compare_nmpc}
 mkdir -p "$out"
 linear='{model: full, type: mpc, tilt_compensation: true}'
-nonlinear='{model: full, type: nmpc, tilt_compensation: false}'
+nonlinear='{model: full, type: nmpc, tilt_compensation: false, attitude_compensation: false}'
 
 echo "1. Shipped scenarios: linear MPC (as shipped; the nmpc_* ones with tilt compensation) | nonlinear MPC"
 printf "  %-22s %-44s %s\n" scenario "mpc: goal, collisions, final error, max tilt" "nmpc: goal, collisions, final error, max tilt, p50 solve"
@@ -39,7 +39,8 @@ for f in "$root"/scenarios/*.yaml; do
   grep -q '^  type: nmpc' "$f" && as_linear+=(--set controller.tilt_compensation=true)
   "$quadmpc" run "$f" --quiet --logs none --out "$out/shipped/$name-mpc" "${as_linear[@]}"
   "$quadmpc" run "$f" --quiet --logs none --out "$out/shipped/$name-nmpc" \
-    --set controller.model=full --set controller.type=nmpc --set controller.tilt_compensation=false
+    --set controller.model=full --set controller.type=nmpc --set controller.tilt_compensation=false \
+    --set controller.attitude_compensation=false
   /usr/bin/env python3 - "$name" "$out/shipped/$name-mpc/summary.json" "$out/shipped/$name-nmpc/summary.json" <<'EOF'
 import json, sys
 def line(p):

@@ -24,7 +24,10 @@ using Clock = std::chrono::steady_clock;
 Scenario variant(Scenario s, int N, ControllerKind type) {
   s.controller.model = ControllerModel::kFull;
   s.controller.type = type;
-  if (type == ControllerKind::kNmpc) s.controller.tilt_compensation = false;
+  if (type == ControllerKind::kNmpc) {
+    s.controller.tilt_compensation = false;
+    s.controller.attitude_compensation = false;
+  }
   s.controller.stage1_horizon = N;
   s.controller.stage2_horizon = N;
   return s;

@@ -263,7 +263,15 @@ void validate_located(const Scenario& s, const std::string& source, const Locati
       check.fail("controller.tilt_compensation",
                  "tilt compensation with the nmpc controller, whose nonlinear model tilts the thrust itself "
                  "(expected false with controller.type: nmpc, got true)");
+    if (s.controller.attitude_compensation)
+      check.fail("controller.attitude_compensation",
+                 "attitude compensation with the nmpc controller, whose nonlinear model is the rigid body itself "
+                 "(expected false with controller.type: nmpc, got true)");
   }
+  if (s.controller.attitude_compensation && s.controller.model != ControllerModel::kFull)
+    check.fail("controller.attitude_compensation",
+               "attitude compensation needs the yaw and its rate in the model (expected controller.model: full, got "
+               "paper)");
 
   // The number of control steps, at the key the user set (duration first).
   if (!(s.control_steps() <= static_cast<double>(kMaxControlSteps))) {

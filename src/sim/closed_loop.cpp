@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "quadmpc/common/random.hpp"
+#include "quadmpc/model/attitude_compensation.hpp"
 #include "quadmpc/model/nonlinear_model.hpp"
 #include "quadmpc/mpc/nmpc_controller.hpp"
 #include "quadmpc/obstacles/convexify.hpp"
@@ -39,6 +40,23 @@ InputVector rotor_forces(const InputVector& u, double hover, double max_force, b
     hover_k = hover / std::max(c, 0.5);
   }
   return (u + InputVector::Constant(hover_k)).cwiseMax(0.0).cwiseMin(max_force);
+}
+
+/// The full model's Euler angles [rad] and its rate states [rad/s] of s.
+Vector3 angles(const StateVectorN<kFullStates>& s) {
+  return {s(state_index::kPhi), s(state_index::kTheta), s(state_index::kPsi)};
+}
+Vector3 rates(const StateVectorN<kFullStates>& s) {
+  return {s(state_index::kPhiDot), s(state_index::kThetaDot), s(state_index::kR)};
+}
+
+/// Attitude compensation: the rate states of a measured full-model state, the body rates p, q,
+/// r, become the Euler rates (W(eta)^-1 omega, with the measured angles).
+void to_euler_rates(StateVectorN<kFullStates>& s) {
+  const Vector3 eta_dot = model::euler_rates(angles(s), rates(s));
+  s(state_index::kPhiDot) = eta_dot(0);
+  s(state_index::kThetaDot) = eta_dot(1);
+  s(state_index::kR) = eta_dot(2);
 }
 
 }  // namespace
@@ -134,6 +152,12 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
                                                row.d_true};
     for (int i = 0; i < kStates; ++i)
       measured.y(i) += (i < 3 ? s.noise_position_std : s.noise_other_std) * noise_rng.normal();
+    if constexpr (NX == kFullStates) {
+      if (cfg.attitude_compensation) {
+        to_euler_rates(measured.y);
+        to_euler_rates(measured.x_true);
+      }
+    }
     row.y = measured.y.template head<kPaperStates>();
     if (k == 0) estimator->reset(measured);
     else estimator->update(measured);
@@ -207,7 +231,14 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
     facts.fallback = out.fallback;
     InputVector u = out.u;
     if (!u.allFinite()) u.setZero();  // the controller guarantees finiteness; never trust blindly
-    row.F = rotor_forces<NX>(u, design.params.hover_force(), max_force, cfg.tilt_compensation, x_hat);
+    // The rotors get u, or with attitude compensation the forces that make the model's rotation
+    // right over the period; the observer is told u (the model's input) either way.
+    InputVector u_rotors = u;
+    if constexpr (NX == kFullStates) {
+      if (cfg.attitude_compensation)
+        u_rotors = model::compensate_attitude(design.params, u, angles(x_hat), rates(x_hat), cfg.dt);
+    }
+    row.F = rotor_forces<NX>(u_rotors, design.params.hover_force(), max_force, cfg.tilt_compensation, x_hat);
     row.clearance = obstacles::clearance(s.obstacles, s.vehicle.radius, x.head<2>(), row.t);
     if (on_step) on_step(row, *controller);
     recorder.record(row, facts);

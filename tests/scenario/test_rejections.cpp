@@ -196,6 +196,12 @@ const std::vector<BadInput> kBadInputs = {
   {"NmpcWithTiltCompensation", "controller:\n  type: nmpc\n  model: full\n  tilt_compensation: true\n", {},
    "bad.yaml:4:22: controller.tilt_compensation: tilt compensation with the nmpc controller, whose nonlinear model tilts "
    "the thrust itself (expected false with controller.type: nmpc, got true)"},
+  {"NmpcWithAttitudeCompensation", "controller:\n  type: nmpc\n  model: full\n  attitude_compensation: true\n", {},
+   "bad.yaml:4:26: controller.attitude_compensation: attitude compensation with the nmpc controller, whose nonlinear "
+   "model is the rigid body itself (expected false with controller.type: nmpc, got true)"},
+  {"AttitudeCompensationWithPaperModel", "controller:\n  attitude_compensation: true\n", {},
+   "bad.yaml:2:26: controller.attitude_compensation: attitude compensation needs the yaw and its rate in the model "
+   "(expected controller.model: full, got paper)"},
   {"NmpcZeroSubsteps", "controller:\n  type: nmpc\n  model: full\n  nmpc:\n    substeps: 0\n", {},
    "bad.yaml:5:15: controller.nmpc.substeps: out of range (expected 1 to 100, got 0)"},
   {"NmpcIterationsWithIpopt", "controller:\n  type: nmpc\n  model: full\n  nmpc:\n    solver: ipopt\n    iterations: 3\n", {},

@@ -6,6 +6,7 @@
 #include <set>
 #include <string>
 
+#include "quadmpc/model/attitude_compensation.hpp"
 #include "quadmpc/scenario/loader.hpp"
 #include "quadmpc/sim/closed_loop.hpp"
 
@@ -18,6 +19,10 @@ std::string scenario_path(const std::string& name) {
 sim::RunResult run(const std::string& name, const std::vector<std::string>& sets = {}) {
   const Scenario s = load_scenario_file(scenario_path(name), sets);
   return sim::run_closed_loop(s, sim::design_controller(s));
+}
+sim::RunResult run_full(const std::string& name, const std::vector<std::string>& sets) {
+  const Scenario s = load_scenario_file(scenario_path(name), sets);
+  return sim::run_closed_loop(s, sim::design_controller<kFullStates>(s));
 }
 double max_abs(const sim::RunResult& r, int state) {
   double m = 0.0;
@@ -106,6 +111,25 @@ TEST(ClosedLoop, MovingCylindersAreDodgedByBothControllers) {
       // The cylinders did come near: the clearance is not that of an empty sky.
       EXPECT_LT(r.summary.min_clearance, 1.0) << which;
     }
+  }
+}
+
+TEST(ClosedLoop, AttitudeCompensationHoldsTheYawOnTheAggressiveClimb) {
+  // The climb from (0, 0, 1) to (4, -3, 2) rolls and pitches at once: with the hover model's
+  // rotation the Euler kinematics turn the vehicle by 0.06 rad; with the compensation the yaw
+  // the full model regulates is the vehicle's (0.0064 rad measured; issue target 0.01 rad).
+  const auto with = run_full("yaw_climb", {"duration=6", "controller.attitude_compensation=true"});
+  const auto without = run_full("yaw_climb", {"duration=6", "controller.attitude_compensation=false"});
+  EXPECT_TRUE(with.summary.reached_goal);
+  EXPECT_TRUE(without.summary.reached_goal);
+  EXPECT_LE(with.summary.max_yaw, 0.01);
+  EXPECT_GT(without.summary.max_yaw, 0.04);
+  // The observer is given the Euler rates (the climb has no sensor noise): those of the truth.
+  for (const auto& row : with.log) {
+    const Vector3 eta = row.x_true.segment<3>(plant_index::kPhi);
+    const Vector3 eta_dot = model::euler_rates(eta, row.x_true.segment<3>(plant_index::kP));
+    EXPECT_NEAR(row.y(state_index::kPhiDot), eta_dot(0), 1e-12) << row.t;
+    EXPECT_NEAR(row.y(state_index::kThetaDot), eta_dot(1), 1e-12) << row.t;
   }
 }
 

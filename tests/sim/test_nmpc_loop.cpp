@@ -43,7 +43,7 @@ TEST(NmpcLoop, HoldsTheNineMetrePerSecondSquaredCrossWind) {
 
 TEST(NmpcLoop, FliesThePaperForestAndTheYawedClimb) {
   for (const std::string name : {"paper", "yaw_climb"}) {
-    const auto r = run_full(name, {"controller.type=nmpc"});
+    const auto r = run_full(name, {"controller.type=nmpc", "controller.attitude_compensation=false"});
     const auto& s = r.summary;
     EXPECT_TRUE(s.reached_goal) << name;
     EXPECT_EQ(s.collisions, 0) << name;

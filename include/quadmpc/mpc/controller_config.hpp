@@ -120,6 +120,10 @@ struct ControllerConfig {
   /// Divide the hover thrust by cos(phi_hat) cos(theta_hat) so a tilted vehicle still carries its
   /// weight as the linear model assumes (off in the paper; see docs/model.md, "Tilt compensation").
   bool tilt_compensation = false;
+  /// controller.model full: the rate states are the Euler rates, and the rotor forces are turned
+  /// into those that give the rigid body the model's Euler angle accelerations over the period
+  /// (feedback linearisation of the rotation; not in the paper; docs/model.md).
+  bool attitude_compensation = false;
   NmpcConfig nmpc;                   ///< controller.type: nmpc only
   FaultInjectionConfig fault_injection;  ///< off (fraction 0) unless a test asks for it
 
@@ -172,6 +176,11 @@ struct ControllerConfig {
               {.check = Check::range(1, 10000), .doc = "solver iteration limit per control step"});
     a.choice("tilt_compensation", c.tilt_compensation,
              {.doc = "divide the hover thrust by cos(phi_hat) cos(theta_hat) (not in the paper)"});
+    a.choice("attitude_compensation", c.attitude_compensation,
+             {.doc = "controller.model: full: read the rate states as the Euler rates (the measured body rates "
+                     "turned by W(eta)^-1) and turn the controller's rotor forces into those whose torque gives the "
+                     "rigid body the model's Euler angles at the end of each period (feedback linearisation of the "
+                     "rotation, so the yaw the model regulates is the vehicle's; not in the paper)"});
     a.group("nmpc", c.nmpc, "nonlinear MPC (controller.type: nmpc)");
     a.group("fault_injection", c.fault_injection, "test aid: corrupted solves");
   }

@@ -68,6 +68,7 @@ controller:
   predict_obstacles: true
   max_iterations: 100
   tilt_compensation: false
+  attitude_compensation: true
   nmpc:
     solver: rti
     substeps: 2
