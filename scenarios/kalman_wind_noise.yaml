@@ -2,9 +2,12 @@
 # 0.05 m on positions, 0.001 on the other measured states), estimated by the Kalman filter of the
 # augmented model (observer.design: kalman; docs/model.md, "Observer") with its gain computed at
 # every step from the first measurement on (gain: time_varying), V from noise.* and W from
-# observer.kalman.*. Over the last 5 s of hover (seeds 1..10): wind estimate error RMS about
-# 0.015 m/s^2 and hover position error RMS about 6.5 mm (median), against 0.14 m/s^2 and 78 mm
-# with `place`; the position is then limited by how many 0.05 m measurements the filter has averaged.
+# observer.kalman.*, and flown with the full model and its attitude compensation. This seed: hover
+# position error RMS 5.3 mm and wind estimate error RMS 0.016 m/s^2 over the last 5 s. Over seeds
+# 1..20 (scripts/kalman_hover.sh): median 5.5 mm and 0.015 m/s^2, against 18 mm and 0.17 m/s^2
+# with `place` (-s 'observer.design=place observer.kalman.gain=steady_state') and 6.3 mm with the
+# paper model; the position is limited by how many 0.05 m measurements the filter has averaged
+# (the average of all of them misses by 4.9 mm, median over the same seeds).
 name: kalman_wind_noise
 seed: 7
 wind:
@@ -17,6 +20,8 @@ observer:
     state_std: 1.0e-3              # per control period, SI unit of each other state
     wind_rate: 0.05                # [m/s^2/sqrt(s)]
 controller:
+  model: full
+  attitude_compensation: true
   tilt_compensation: true
 noise:
   position_std: 0.05               # [m]

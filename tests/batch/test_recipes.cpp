@@ -41,6 +41,18 @@ TEST(Recipes, MonteCarloAtScalePrintsItsFiguresAndTheReport) {
   fs::remove_all(out);
 }
 
+TEST(Recipes, KalmanHoverPrintsEachSeedBesideTheAveragingFloor) {
+  const fs::path out = fresh_dir("recipe_kalman_hover");
+  const Result r = shell(source_path("scripts/kalman_hover.sh") + " -n 2 -b " + std::string(QUADMPC_BINARY) +
+                         " -s 'duration=8' " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("hover position error: median "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("averaging floor: median "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" of 2 seeds <= 0.006 m"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("goal reached: "), std::string::npos) << r.out;
+  fs::remove_all(out);
+}
+
 TEST(Recipes, SlurmJobArrayOnALocalCluster) {
   const char* opt_in = std::getenv("QUADMPC_TEST_SLURM");
   if (!opt_in || std::string(opt_in) != "1") GTEST_SKIP() << "opt-in: QUADMPC_TEST_SLURM=1 (needs slurm-wlm and munge, root)";

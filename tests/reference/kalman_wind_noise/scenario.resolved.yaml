@@ -48,7 +48,7 @@ plant:
   rotor_force_std: 0
 controller:
   type: mpc
-  model: paper
+  model: full
   dt: 0.1
   discretization: zoh
   solver: riccati
@@ -74,6 +74,7 @@ controller:
   predict_obstacles: true
   max_iterations: 100
   tilt_compensation: true
+  attitude_compensation: true
   nmpc:
     solver: rti
     substeps: 2
