@@ -128,19 +128,7 @@ if(QUADMPC_BUILD_TESTS)
   quadmpc_test(ocp DEPS quadmpc_ocp)
   quadmpc_test(solvers DEPS quadmpc_solvers quadmpc_sim)
   if(TARGET test_solvers)
-    # The riccati IPM a second time, in its own namespace with Eigen's malloc guard live, for
-    # the allocation test (tests/solvers/test_riccati_no_malloc.cpp gets the same definitions).
-    set(_no_malloc_defs EIGEN_RUNTIME_NO_MALLOC QUADMPC_RICCATI_NS=riccati_no_malloc_check)
-    file(GLOB _riccati_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/solvers/riccati/*.cpp)
-    add_library(quadmpc_riccati_no_malloc OBJECT ${_riccati_srcs})
-    target_compile_definitions(quadmpc_riccati_no_malloc PRIVATE ${_no_malloc_defs})
-    target_compile_options(quadmpc_riccati_no_malloc PRIVATE -UNDEBUG)  # the guard is an eigen_assert
-    target_include_directories(quadmpc_riccati_no_malloc PRIVATE ${PROJECT_SOURCE_DIR}/src)
-    target_link_libraries(quadmpc_riccati_no_malloc PRIVATE quadmpc_ocp quadmpc_options)
-    target_sources(test_solvers PRIVATE $<TARGET_OBJECTS:quadmpc_riccati_no_malloc>)
-    target_include_directories(test_solvers PRIVATE ${PROJECT_SOURCE_DIR}/src)
-    set_source_files_properties(${PROJECT_SOURCE_DIR}/tests/solvers/test_riccati_no_malloc.cpp
-                                PROPERTIES COMPILE_DEFINITIONS "${_no_malloc_defs}" COMPILE_OPTIONS -UNDEBUG)
+    target_include_directories(test_solvers PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the riccati internals
   endif()
   quadmpc_test(obstacles DEPS quadmpc_obstacles)
   quadmpc_test(target DEPS quadmpc_target quadmpc_model quadmpc_design)

@@ -1,6 +1,5 @@
 #include "quadmpc/design/pole_placement.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,6 +8,7 @@
 #include <tuple>
 
 #include "design/slicot.hpp"
+#include "quadmpc/design/spectrum.hpp"
 
 namespace quadmpc::design {
 
@@ -65,10 +65,7 @@ SlicotSpectrum to_slicot_spectrum(const std::vector<std::complex<double>>& desir
   return s;
 }
 
-std::vector<std::complex<double>> eigenvalues_of(const Eigen::MatrixXd& M) {
-  const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(M, false).eigenvalues();
-  return std::vector<std::complex<double>>(ev.data(), ev.data() + ev.size());
-}
+std::vector<std::complex<double>> eigenvalues_of(const Eigen::MatrixXd& M) { return eigenvalues(M); }
 
 /// Common core: SB01BD on (A, B), returning SLICOT's F (eig(A + B F) = desired).
 struct Placement {

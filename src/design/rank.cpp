@@ -1,9 +1,10 @@
 #include "quadmpc/design/rank.hpp"
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+
+#include "quadmpc/design/spectrum.hpp"
 
 namespace quadmpc::design {
 
@@ -20,7 +21,7 @@ int count_above(const Eigen::VectorXd& sv, double threshold) {
 
 int numerical_rank(const Eigen::MatrixXd& M, double rtol) {
   if (M.size() == 0) return 0;
-  const Eigen::VectorXd sv = Eigen::BDCSVD<Eigen::MatrixXd>(M).singularValues();
+  const Eigen::VectorXd sv = singular_values(M);
   if (!(sv(0) > 0.0)) return 0;
   return count_above(sv, rtol * sv(0));
 }
@@ -43,13 +44,12 @@ int controllability_rank(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, dou
   Eigen::MatrixXd Aw = A, Bw = B;
   int reached = 0;
   while (Aw.rows() > 0) {
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(Bw, Eigen::ComputeFullU);
-    const int rk = count_above(svd.singularValues(), tol);
+    Eigen::MatrixXd U;
+    const int rk = count_above(singular_values(Bw, U), tol);
     if (rk == 0) break;
     reached += rk;
     const Eigen::Index rest = Aw.rows() - rk;
     if (rest == 0) break;
-    const Eigen::MatrixXd& U = svd.matrixU();
     const Eigen::MatrixXd At = U.transpose() * Aw * U;
     Bw = At.bottomLeftCorner(rest, rk);
     Aw = At.bottomRightCorner(rest, rest);

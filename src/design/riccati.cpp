@@ -1,13 +1,13 @@
 #include "quadmpc/design/riccati.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include "design/slicot.hpp"
+#include "quadmpc/design/spectrum.hpp"
 
 namespace quadmpc::design {
 
@@ -81,12 +81,10 @@ DareResultXd solve_dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   out.K = S.ldlt().solve(B.transpose() * out.P * A);
   out.residual = dare_residual(A, B, Q, R, out.P);
   const Eigen::MatrixXd Acl = A - B * out.K;
-  out.closed_loop_spectral_radius = Acl.eigenvalues().cwiseAbs().maxCoeff();
+  out.closed_loop_spectral_radius = spectral_radius(Acl);
 
   const double p_scale = std::max(out.P.cwiseAbs().maxCoeff(), 1e-300);
-  const double p_min = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(out.P, Eigen::EigenvaluesOnly)
-                           .eigenvalues()
-                           .minCoeff();
+  const double p_min = symmetric_eigenvalues(out.P).minCoeff();
   std::ostringstream why;
   if (!(out.closed_loop_spectral_radius < 1.0)) {
     why << "solution is not stabilising: rho(A - BK) = " << out.closed_loop_spectral_radius

@@ -3,10 +3,11 @@
 #include <algorithm>
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include "quadmpc/design/rank.hpp"
 #include "quadmpc/design/riccati.hpp"
+#include "quadmpc/design/spectrum.hpp"
 
 namespace quadmpc::observer {
 
@@ -51,8 +52,7 @@ BasicObserverDesign<NX> design_kalman(const model::BasicDiscreteModel<NX>& m, co
   d.error_covariance = dual.P;
   d.L = dual.K.transpose();  // K = (V + C P C')^-1 C P A'  =>  L = A P C' (C P C' + V)^-1 = K'
   const AugmentedMatrix closed = a.A - d.L * a.C;
-  const Eigen::EigenSolver<AugmentedMatrix> es(closed);
-  d.achieved.assign(es.eigenvalues().data(), es.eigenvalues().data() + kAugmented);
+  d.achieved = design::eigenvalues(closed);
   std::sort(d.achieved.begin(), d.achieved.end(),
             [](const auto& x, const auto& y) { return std::abs(x) > std::abs(y); });
   d.max_eigenvalue_error = 0.0;  // nothing was requested

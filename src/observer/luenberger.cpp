@@ -2,11 +2,11 @@
 
 #include <algorithm>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 #include "quadmpc/design/pole_placement.hpp"
 #include "quadmpc/design/rank.hpp"
+#include "quadmpc/design/spectrum.hpp"
 
 namespace quadmpc::observer {
 
@@ -103,8 +103,7 @@ BasicObserverDesign<NX> design_observer(const model::BasicDiscreteModel<NX>& m,
     d.error = decoupled_gain(m, configured, d.L);
     if (!d.error.empty()) return d;
     const AugmentedMatrix closed = a.A - d.L * a.C;
-    Eigen::EigenSolver<AugmentedMatrix> es(closed);
-    d.achieved.assign(es.eigenvalues().data(), es.eigenvalues().data() + kAugmented);
+    d.achieved = design::eigenvalues(closed);
     std::vector<std::complex<double>> matched;
     d.max_eigenvalue_error = design::match_eigenvalues(eigenvalues, d.achieved, &matched);
     d.achieved = matched;

@@ -2,7 +2,7 @@
 // Test systems for the design tests, built here by hand so these tests do not depend on the
 // model component (docs/model.md Jacobians at hover, Luukkonen parameters).
 #include <Eigen/Core>
-#include <unsupported/Eigen/MatrixFunctions>
+#include <Eigen/LU>
 
 #include "quadmpc/common/random.hpp"
 #include "quadmpc/common/types.hpp"
@@ -42,18 +42,9 @@ inline void hover_euler(StateMatrix& A, InputMatrix& B, double dt = kDt) {
   B = Bc * dt;
 }
 
-/// Exact zero-order hold by the exponential of [[Ac, Bc], [0, 0]] dt.
-inline void hover_zoh(StateMatrix& A, InputMatrix& B, double dt = kDt) {
-  StateMatrix Ac;
-  InputMatrix Bc;
-  hover_continuous(Ac, Bc);
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(kStates + kInputs, kStates + kInputs);
-  M.topLeftCorner(kStates, kStates) = Ac * dt;
-  M.topRightCorner(kStates, kInputs) = Bc * dt;
-  const Eigen::MatrixXd E = M.exp();
-  A = E.topLeftCorner(kStates, kStates);
-  B = E.topRightCorner(kStates, kInputs);
-}
+/// Exact zero-order hold by the exponential of [[Ac, Bc], [0, 0]] dt (design_test_systems.cpp:
+/// the matrix exponential is compiled once for the design tests).
+void hover_zoh(StateMatrix& A, InputMatrix& B, double dt = kDt);
 
 /// B_d = dt [0; I3; 0]: wind acceleration [m/s^2] on the velocities (Euler).
 inline DisturbanceMatrix wind_input(double dt = kDt) {
@@ -83,29 +74,12 @@ inline Eigen::MatrixXd normal_matrix(Random& rng, Eigen::Index rows, Eigen::Inde
 }
 
 /// Random orthogonal matrix (QR of a normal matrix).
-inline Eigen::MatrixXd random_orthogonal(Random& rng, Eigen::Index n) {
-  return Eigen::HouseholderQR<Eigen::MatrixXd>(normal_matrix(rng, n, n)).householderQ();
-}
+Eigen::MatrixXd random_orthogonal(Random& rng, Eigen::Index n);
 
 /// Independent DARE oracle: the Riccati difference equation from P0 = Q, iterated until the
 /// relative change is below rel_tol (converges to the stabilising solution for a
 /// stabilisable, detectable pair). Returns the iteration count through iterations.
-inline Eigen::MatrixXd riccati_fixed_point(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                                           const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
-                                           double rel_tol, int max_iterations, int* iterations) {
-  Eigen::MatrixXd P = Q;
-  int k = 0;
-  for (; k < max_iterations; ++k) {
-    const Eigen::MatrixXd BtPA = B.transpose() * P * A;
-    const Eigen::MatrixXd S = R + B.transpose() * P * B;
-    Eigen::MatrixXd next = A.transpose() * P * A - BtPA.transpose() * S.llt().solve(BtPA) + Q;
-    next = 0.5 * (next + next.transpose());
-    const double change = (next - P).cwiseAbs().maxCoeff() / next.cwiseAbs().maxCoeff();
-    P = next;
-    if (change < rel_tol) break;
-  }
-  if (iterations) *iterations = k;
-  return P;
-}
+Eigen::MatrixXd riccati_fixed_point(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                                    const Eigen::MatrixXd& R, double rel_tol, int max_iterations, int* iterations);
 
 }  // namespace quadmpc::design::test

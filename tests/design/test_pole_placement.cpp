@@ -2,7 +2,6 @@
 // repeated), the paper's 13-state observer, and the observer error rollout.
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
 #include <string>

@@ -2,20 +2,20 @@
 // (the Riccati difference equation iterated to convergence) and a closed-form scalar case.
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <stdexcept>
 
 #include "design_test_systems.hpp"
 #include "quadmpc/design/riccati.hpp"
+#include "quadmpc/design/spectrum.hpp"
 
 namespace quadmpc::design {
 namespace {
 
-double spectral_radius(const Eigen::MatrixXd& M) { return M.eigenvalues().cwiseAbs().maxCoeff(); }
+double spectral_radius(const Eigen::MatrixXd& M) { return design::spectral_radius(M); }
 
 double min_eigenvalue(const Eigen::MatrixXd& S) {
-  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S).eigenvalues().minCoeff();
+  return design::symmetric_eigenvalues(S).minCoeff();
 }
 
 void expect_valid_solution(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,

@@ -2,7 +2,7 @@
 // maximiser of the binding row; the builder's rows against their definitions.
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Cholesky>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -10,6 +10,7 @@
 #include "design_test_systems.hpp"
 #include "quadmpc/common/random.hpp"
 #include "quadmpc/design/riccati.hpp"
+#include "quadmpc/design/spectrum.hpp"
 #include "quadmpc/design/terminal_set.hpp"
 
 namespace quadmpc::design {
@@ -36,8 +37,9 @@ void check_level(const Eigen::MatrixXd& P, const std::vector<DeviationConstraint
                  const TerminalLevel& level, Random& rng, int samples) {
   ASSERT_GT(level.c_max, 0.0);
   ASSERT_GE(level.binding_index, 0);
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(P);
-  const Eigen::MatrixXd P_inv_sqrt = eig.operatorInverseSqrt();
+  const design::SymmetricEigen eig = design::symmetric_eigen(P);
+  const Eigen::MatrixXd P_inv_sqrt =
+      eig.vectors * eig.values.cwiseSqrt().cwiseInverse().asDiagonal() * eig.vectors.transpose();
   const double sqrt_c = std::sqrt(level.c_max);
   double scale = 1.0;
   for (const auto& r : rows) scale = std::max(scale, std::abs(r.b));

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 
 #include "quadmpc/design/pole_placement.hpp"
+#include "quadmpc/design/spectrum.hpp"
 #include "quadmpc/observer/luenberger.hpp"
 
 using namespace quadmpc;
@@ -32,8 +32,7 @@ void expect_placed(const model::BasicDiscreteModel<NX>& m, ObserverDesignMethod 
   EXPECT_EQ(d.hautus_rank, kAugmented);
   const auto a = observer::augment(m);
   const AugmentedMatrix Acl = a.A - d.L * a.C;
-  Eigen::EigenSolver<AugmentedMatrix> es(Acl);
-  std::vector<std::complex<double>> got(es.eigenvalues().data(), es.eigenvalues().data() + kAugmented);
+  std::vector<std::complex<double>> got = design::eigenvalues(Acl);
   ASSERT_EQ(expected.size(), got.size());
   EXPECT_LT(design::match_eigenvalues(expected, got, nullptr), 1e-4);
 }
@@ -70,8 +69,7 @@ TEST(Observer, CurrentFormErrorDynamicsAreTheDesignedOnes) {
   const auto a = observer::augment(m);
   observer::LuenbergerObserver obs(a, d.L);
   const AugmentedMatrix E = (AugmentedMatrix::Identity() - obs.filter_gain() * a.C) * a.A;
-  Eigen::EigenSolver<AugmentedMatrix> es(E);
-  std::vector<std::complex<double>> got(es.eigenvalues().data(), es.eigenvalues().data() + kAugmented);
+  std::vector<std::complex<double>> got = design::eigenvalues(E);
   EXPECT_LT(design::match_eigenvalues(kPaperEigenvalues, got, nullptr), 1e-4);
 
   // True linear system with a constant wind, no noise.

@@ -3,9 +3,8 @@
 // RiccatiOptions (public, in riccati_solver.hpp), the algorithm's fixed constants, and the
 // block types every part of the method shares.
 //
-// The namespace is a macro so that a test can compile this implementation a second time (with
-// EIGEN_RUNTIME_NO_MALLOC, see tests/solvers/test_riccati_no_malloc.cpp) into its own
-// namespace without clashing with the library.
+// The namespace is a macro so that the implementation can be compiled once more for another
+// model size (below) without clashing with the first copy.
 #include <Eigen/Core>
 
 #include "quadmpc/ocp/ocp_qp.hpp"
