@@ -235,8 +235,10 @@ RunResult run_closed_loop(const Scenario& s, const BasicControllerDesign<NX>& de
     // right over the period; the observer is told u (the model's input) either way.
     InputVector u_rotors = u;
     if constexpr (NX == kFullStates) {
-      if (cfg.attitude_compensation)
+      if (cfg.attitude_compensation) {
         u_rotors = model::compensate_attitude(design.params, u, angles(x_hat), rates(x_hat), cfg.dt);
+        if (!u_rotors.allFinite()) u_rotors = u;  // W(eta) is singular at theta = +-pi/2 (a flipped vehicle)
+      }
     }
     row.F = rotor_forces<NX>(u_rotors, design.params.hover_force(), max_force, cfg.tilt_compensation, x_hat);
     row.clearance = obstacles::clearance(s.obstacles, s.vehicle.radius, x.head<2>(), row.t);
