@@ -65,8 +65,6 @@ SlicotSpectrum to_slicot_spectrum(const std::vector<std::complex<double>>& desir
   return s;
 }
 
-std::vector<std::complex<double>> eigenvalues_of(const Eigen::MatrixXd& M) { return eigenvalues(M); }
-
 /// Common core: SB01BD on (A, B), returning SLICOT's F (eig(A + B F) = desired).
 struct Placement {
   Eigen::MatrixXd F_slicot;
@@ -204,7 +202,7 @@ PlacementResult place_observer(const Eigen::MatrixXd& A, const Eigen::MatrixXd& 
   out.L = -p.F_slicot.transpose();
   out.warning = p.warning;
   out.max_eigenvalue_error =
-      match_eigenvalues(desired, eigenvalues_of(A - out.L * C), &out.achieved);
+      match_eigenvalues(desired, eigenvalues(A - out.L * C), &out.achieved);
   const std::string spectrum = check_spectrum(desired, out.achieved, A - out.L * C, tolerance,
                                               "A - L C", &out.max_cluster_mean_error);
   out.error = p.error.empty() ? spectrum : p.error;
@@ -222,7 +220,7 @@ StateFeedbackResult place_state_feedback(const Eigen::MatrixXd& A, const Eigen::
   out.F = -p.F_slicot;  // SLICOT: A + B F_slicot; here u = -F x
   out.warning = p.warning;
   out.max_eigenvalue_error =
-      match_eigenvalues(desired, eigenvalues_of(A - B * out.F), &out.achieved);
+      match_eigenvalues(desired, eigenvalues(A - B * out.F), &out.achieved);
   const std::string spectrum = check_spectrum(desired, out.achieved, A - B * out.F, tolerance,
                                               "A - B F", &out.max_cluster_mean_error);
   out.error = p.error.empty() ? spectrum : p.error;

@@ -12,8 +12,6 @@
 namespace quadmpc::design {
 namespace {
 
-double spectral_radius(const Eigen::MatrixXd& M) { return design::spectral_radius(M); }
-
 double min_eigenvalue(const Eigen::MatrixXd& S) {
   return design::symmetric_eigenvalues(S).minCoeff();
 }

@@ -34,11 +34,15 @@ Vector3 random_vector(std::mt19937_64& rng, double spread) {
   return {U(rng), U(rng), U(rng)};
 }
 
+/// The body torque [N m] of the rotor force deviations u [N] (as plant::dynamics writes it).
+Vector3 torque(const plant::QuadrotorParams& p, const InputVector& u) {
+  const double L = p.arm_length, k = p.yaw_moment_coefficient;
+  return {L * (u(1) - u(3)), L * (u(2) - u(0)), k * (u(0) - u(1) + u(2) - u(3))};
+}
+
 /// The model's Euler angle accelerations J^-1 tau for the input deviations u [N].
 Vector3 model_acceleration(const plant::QuadrotorParams& p, const InputVector& u) {
-  const double L = p.arm_length, k = p.yaw_moment_coefficient;
-  const Vector3 tau(L * (u(1) - u(3)), L * (u(2) - u(0)), k * (u(0) - u(1) + u(2) - u(3)));
-  return tau.cwiseQuotient(p.inertia);
+  return torque(p, u).cwiseQuotient(p.inertia);
 }
 
 /// |eta(dt) - (eta + eta_dot dt + a dt^2 / 2)| [rad] after one period of the plant holding the
@@ -86,9 +90,7 @@ TEST(AttitudeCompensation, TheInstantsForcesGiveTheRigidBodyTheModelsEulerAccele
         (2.0 * h);
     EXPECT_LT((eta_ddot - model_acceleration(p, u)).norm(), 1e-6 * (1.0 + eta_ddot.norm())) << trial;
     // required_torque is the torque of those forces.
-    const double L = p.arm_length, k = p.yaw_moment_coefficient;
-    const Vector3 tau(L * (uc(1) - uc(3)), L * (uc(2) - uc(0)), k * (uc(0) - uc(1) + uc(2) - uc(3)));
-    EXPECT_LT((tau - required_torque(p.inertia, eta, eta_dot, model_acceleration(p, u))).norm(), 1e-12) << trial;
+    EXPECT_LT((torque(p, uc) - required_torque(p.inertia, eta, eta_dot, model_acceleration(p, u))).norm(), 1e-12) << trial;
   }
 }
 
